@@ -67,6 +67,11 @@ void declareSolver(po::options_description& d) {
                          "pressure solve: cg_jacobi, cg_ichol (incomplete Cholesky), cg_amg (hypre BoomerAMG) or "
                          "cholmod (sparse direct); all stop at cg_tolerance");
   addOption<double>(d, "solver", "amg_strong_threshold", 0.5, "", "BoomerAMG strength threshold, for cg_amg");
+  addOption<int>(d, "solver", "amg_reuse_steps", 1, "",
+                 "cg_amg: steps one multigrid hierarchy serves at most (1: rebuilt every step)");
+  addOption<double>(d, "solver", "amg_rebuild_growth", 1.5, "",
+                    "cg_amg: rebuild the hierarchy early when a solve takes this many times the iterations of its "
+                    "first solve");
   addOption<bool>(d, "solver", "clip_negative_pressure", true, "", "set negative pressures to zero after the solve");
   addOption<bool>(d, "solver", "collision", true, "", "Koshizuka's collision model against clustering");
   addOption<double>(d, "solver", "collision_distance", 0.8, "l0", "collision distance alpha l0");
@@ -327,6 +332,8 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   s.pressure.clip_negative = getOption<bool>(vm, "solver", "clip_negative_pressure");
   s.pressure.linear_solver = getChoice(vm, src, "solver", "linear_solver", linearSolverNames());
   s.pressure.amg_strong_threshold = getInRange<double>(vm, src, "solver", "amg_strong_threshold", 0.0, 1.0);
+  s.pressure.amg_reuse_steps = getInRange<int>(vm, src, "solver", "amg_reuse_steps", 1, 1000);
+  s.pressure.amg_rebuild_growth = getInRange<double>(vm, src, "solver", "amg_rebuild_growth", 1.0, 100.0);
   s.collision.enabled = getOption<bool>(vm, "solver", "collision");
   s.collision.distance = getInRange<double>(vm, src, "solver", "collision_distance", 0.01, 1.0);
   s.collision.restitution = getInRange<double>(vm, src, "solver", "collision_restitution", 0.0, 1.0);

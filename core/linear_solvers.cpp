@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "checkpoint.hpp"
+
 namespace mps2d {
 
 std::vector<std::string> linearSolverNames() { return {"cg_jacobi", "cg_ichol", "cg_amg", "cholmod"}; }
@@ -45,9 +47,8 @@ template <class Preconditioner>
 class PreconditionedCg : public LinearSolver {
  public:
   LinearSolveReport solve(const SparseMatrixR& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                          const LinearSolverSettings& s) override {
+                          const LinearSolverSettings& s, const RowKeys&) override {
     LinearSolveReport rep;
-    configure(s);
     const double t0 = omp_get_wtime();
     rep.pattern_reused = pattern_.sameAsLastAndStore(A);
     if (!rep.pattern_reused) cg_.analyzePattern(A);
@@ -68,7 +69,6 @@ class PreconditionedCg : public LinearSolver {
   }
 
  protected:
-  virtual void configure(const LinearSolverSettings&) {}
   virtual bool preconditionerOk() { return true; }
   Eigen::ConjugateGradient<SparseMatrixR, Eigen::Lower | Eigen::Upper, Preconditioner> cg_;
   SparsityPattern pattern_;
@@ -122,36 +122,25 @@ void checkHypre(HYPRE_Int err, const char* what) {
   }
 }
 
-// One BoomerAMG V-cycle as a preconditioner for Eigen's CG. The smoother is
-// hypre's default l1-Gauss-Seidel, forward on the way down and backward on
-// the way up, so the cycle is a symmetric positive definite operator, as CG
-// needs. The hierarchy is rebuilt for every matrix (the set of unknowns
-// changes from step to step with the free surface).
-class BoomerAmgPreconditioner {
+// A BoomerAMG hierarchy and its matrix, kept in hypre's objects, and one
+// V-cycle on it. The smoother is hypre's default l1-Gauss-Seidel, forward on
+// the way down and backward on the way up, so a cycle is a symmetric
+// positive definite operator B, as CG needs.
+class AmgHierarchy {
  public:
-  using StorageIndex = int;
-  enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
+  AmgHierarchy() { HypreSession::ensure(); }
+  ~AmgHierarchy() { release(); }
+  AmgHierarchy(const AmgHierarchy&) = delete;
+  AmgHierarchy& operator=(const AmgHierarchy&) = delete;
 
-  BoomerAmgPreconditioner() { HypreSession::ensure(); }
-  ~BoomerAmgPreconditioner() { release(); }
-  BoomerAmgPreconditioner(const BoomerAmgPreconditioner&) = delete;
-  BoomerAmgPreconditioner& operator=(const BoomerAmgPreconditioner&) = delete;
-
-  void setStrongThreshold(double theta) { theta_ = theta; }
   Eigen::Index rows() const { return n_; }
-  Eigen::Index cols() const { return n_; }
+  bool built() const { return amg_ != nullptr || n_ == 0; }
 
-  template <typename MatType>
-  BoomerAmgPreconditioner& analyzePattern(const MatType&) {
-    return *this;
-  }
-
-  template <typename MatType>
-  BoomerAmgPreconditioner& factorize(const MatType& A) {
+  void build(const SparseMatrixR& A, double theta) {
     release();
     n_ = A.rows();
     const auto n = static_cast<HYPRE_BigInt>(n_);
-    if (n_ == 0) return *this;
+    if (n_ == 0) return;
     // The matrix is handed over as CSR; every row is one call's worth.
     checkHypre(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n - 1, 0, n - 1, &ij_a_), "IJMatrixCreate");
     checkHypre(HYPRE_IJMatrixSetObjectType(ij_a_, HYPRE_PARCSR), "IJMatrixSetObjectType");
@@ -185,36 +174,25 @@ class BoomerAmgPreconditioner {
     HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
     HYPRE_BoomerAMGSetMaxIter(amg_, 1);  // one V-cycle per application
     HYPRE_BoomerAMGSetTol(amg_, 0.0);
-    HYPRE_BoomerAMGSetStrongThreshold(amg_, theta_);
+    HYPRE_BoomerAMGSetStrongThreshold(amg_, theta);
     // Aggressive coarsening on the finest level: measured on a dam-break
     // matrix (20,000 unknowns, 30 entries a row from re = 3.1 l0) it halves
     // the set-up (94 -> 38 ms) for 8 -> 14 iterations; the set-up dominates.
     HYPRE_BoomerAMGSetAggNumLevels(amg_, 1);
     checkHypre(HYPRE_BoomerAMGSetup(amg_, a_, b_, x_), "BoomerAMGSetup");
-    return *this;
   }
 
-  template <typename MatType>
-  BoomerAmgPreconditioner& compute(const MatType& A) {
-    return factorize(A);
-  }
-
-  template <typename Rhs>
-  Eigen::VectorXd solve(const Rhs& rhs) const {
-    Eigen::VectorXd r = rhs, z(n_);
-    if (n_ == 0) return z;
+  /// z = B r, one cycle from a zero guess (a fixed linear operator).
+  void cycle(const double* r, double* z) const {
+    if (n_ == 0) return;
     const auto n = static_cast<HYPRE_Int>(n_);
-    checkHypre(HYPRE_IJVectorSetValues(ij_b_, n, index_.data(), r.data()), "IJVectorSetValues");
+    checkHypre(HYPRE_IJVectorSetValues(ij_b_, n, index_.data(), r), "IJVectorSetValues");
     checkHypre(HYPRE_ParVectorSetConstantValues(x_, 0.0), "ParVectorSetConstantValues");
-    // One cycle from a zero guess: a fixed linear operator. Its "not
-    // converged" flag is expected with MaxIter = 1 and is cleared.
+    // Its "not converged" flag is expected with MaxIter = 1 and is cleared.
     HYPRE_BoomerAMGSolve(amg_, a_, b_, x_);
     HYPRE_ClearAllErrors();
-    checkHypre(HYPRE_IJVectorGetValues(ij_x_, n, index_.data(), z.data()), "IJVectorGetValues");
-    return z;
+    checkHypre(HYPRE_IJVectorGetValues(ij_x_, n, index_.data(), z), "IJVectorGetValues");
   }
-
-  Eigen::ComputationInfo info() const { return Eigen::Success; }
 
  private:
   void release() {
@@ -229,7 +207,6 @@ class BoomerAmgPreconditioner {
     b_ = x_ = nullptr;
   }
 
-  double theta_ = 0.5;
   Eigen::Index n_ = 0;
   HYPRE_Solver amg_ = nullptr;
   HYPRE_IJMatrix ij_a_ = nullptr;
@@ -239,9 +216,203 @@ class BoomerAmgPreconditioner {
   std::vector<HYPRE_BigInt> index_;
 };
 
-class CgAmg : public PreconditionedCg<BoomerAmgPreconditioner> {
- protected:
-  void configure(const LinearSolverSettings& s) override { cg_.preconditioner().setStrongThreshold(s.amg_strong_threshold); }
+// The preconditioner Eigen's CG applies: a hierarchy built for an earlier
+// matrix A_0 whose rows had keys K_0, mapped onto the current rows by key.
+// With S the injection of the current rows whose key is in K_0 onto A_0's
+// rows, and D the diagonal of the current matrix on the other rows,
+//   M^-1 = S^T B S + D^-1 (rows without a counterpart),
+// a sum of two SPD operators on complementary rows, so M^-1 is SPD and CG
+// converges whatever matrix the hierarchy came from; a stale hierarchy only
+// costs iterations. When the hierarchy was built for this matrix S = I.
+class ReusedAmgPreconditioner {
+ public:
+  using StorageIndex = int;
+  enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
+
+  /// Maps the hierarchy onto A's rows (keys of A's rows in `keys`, of the
+  /// hierarchy's rows in `built_keys`; both empty when it is A's own).
+  void attach(const AmgHierarchy* h, const SparseMatrixR& A, const RowKeys& keys, const RowKeys& built_keys) {
+    h_ = h;
+    n_ = A.rows();
+    identity_ = &keys == &built_keys || keys == built_keys;
+    if (identity_) return;
+    // Old row of every key, in a dense table over the key range.
+    std::int64_t kmin = 0, kmax = -1;
+    for (const auto& ks : {&keys, &built_keys})
+      for (const auto k : *ks) {
+        kmin = kmax < kmin ? k : std::min(kmin, k);
+        kmax = std::max(kmax, k);
+      }
+    std::vector<int> old_row(static_cast<std::size_t>(kmax - kmin + 1), -1);
+    for (std::size_t r = 0; r < built_keys.size(); ++r)
+      old_row[static_cast<std::size_t>(built_keys[r] - kmin)] = static_cast<int>(r);
+    map_.resize(static_cast<std::size_t>(n_));
+    inv_diag_.resize(static_cast<std::size_t>(n_));
+    unmatched_ = 0;
+    for (Eigen::Index r = 0; r < n_; ++r) {
+      map_[static_cast<std::size_t>(r)] = old_row[static_cast<std::size_t>(keys[static_cast<std::size_t>(r)] - kmin)];
+      if (map_[static_cast<std::size_t>(r)] < 0) {
+        ++unmatched_;
+        const double d = A.coeff(r, r);
+        inv_diag_[static_cast<std::size_t>(r)] = d > 0.0 ? 1.0 / d : 1.0;
+      }
+    }
+    r_old_.resize(static_cast<std::size_t>(h->rows()));
+    z_old_.resize(static_cast<std::size_t>(h->rows()));
+  }
+  /// Rows of the current matrix with no counterpart in the hierarchy.
+  std::size_t unmatched() const { return identity_ ? 0 : unmatched_; }
+
+  Eigen::Index rows() const { return n_; }
+  Eigen::Index cols() const { return n_; }
+  template <typename MatType>
+  ReusedAmgPreconditioner& analyzePattern(const MatType&) {
+    return *this;
+  }
+  template <typename MatType>
+  ReusedAmgPreconditioner& factorize(const MatType&) {
+    return *this;
+  }
+  template <typename MatType>
+  ReusedAmgPreconditioner& compute(const MatType&) {
+    return *this;
+  }
+
+  template <typename Rhs>
+  Eigen::VectorXd solve(const Rhs& rhs) const {
+    Eigen::VectorXd r = rhs, z(n_);
+    if (n_ == 0) return z;
+    if (identity_) {
+      h_->cycle(r.data(), z.data());
+      return z;
+    }
+    std::fill(r_old_.begin(), r_old_.end(), 0.0);
+    for (Eigen::Index i = 0; i < n_; ++i)
+      if (const int o = map_[static_cast<std::size_t>(i)]; o >= 0) r_old_[static_cast<std::size_t>(o)] = r[i];
+    h_->cycle(r_old_.data(), z_old_.data());
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      const int o = map_[static_cast<std::size_t>(i)];
+      z[i] = o >= 0 ? z_old_[static_cast<std::size_t>(o)] : inv_diag_[static_cast<std::size_t>(i)] * r[i];
+    }
+    return z;
+  }
+
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+
+ private:
+  const AmgHierarchy* h_ = nullptr;
+  Eigen::Index n_ = 0;
+  bool identity_ = true;
+  std::vector<int> map_;
+  std::vector<double> inv_diag_;
+  std::size_t unmatched_ = 0;
+  mutable std::vector<double> r_old_, z_old_;
+};
+
+// CG with the AMG preconditioner, the hierarchy rebuilt when it has served
+// amg_reuse_steps solves, when a solve needs more than amg_rebuild_growth
+// times the iterations of the first solve on it, when more than a tenth of
+// the rows have no counterpart, or when the solve fails on a reused one (it
+// is then solved again on a fresh hierarchy, so reuse never costs a failure).
+// Deterministic: every decision depends only on the sequence of matrices.
+class CgAmg : public LinearSolver {
+ public:
+  LinearSolveReport solve(const SparseMatrixR& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                          const LinearSolverSettings& s, const RowKeys& keys) override {
+    LinearSolveReport rep;
+    const bool can_reuse = hierarchy_.built() && served_ > 0 && !keys.empty() && built_keys_.size() > 0 &&
+                           served_ < s.amg_reuse_steps && theta_ == s.amg_strong_threshold &&
+                           last_iterations_ <= s.amg_rebuild_growth * std::max(first_iterations_, 1);
+    const Eigen::VectorXd x0 = x;
+    if (can_reuse) {
+      const double t0 = omp_get_wtime();
+      cg_.preconditioner().attach(&hierarchy_, A, keys, built_keys_);
+      rep.setup_seconds += omp_get_wtime() - t0;
+      if (cg_.preconditioner().unmatched() * 10 <= static_cast<std::size_t>(A.rows())) {
+        run(A, b, x, s, rep);
+        rep.pattern_reused = true;
+        ++served_;
+        last_iterations_ = rep.iterations;
+        if (rep.converged) return rep;
+        x = x0;  // start again from the guess, on a hierarchy of this matrix
+      }
+    }
+    const int before = rep.iterations;
+    const double t0 = omp_get_wtime();
+    hierarchy_.build(A, s.amg_strong_threshold);
+    theta_ = s.amg_strong_threshold;
+    built_keys_ = keys;
+    cg_.preconditioner().attach(&hierarchy_, A, built_keys_, built_keys_);
+    rep.setup_seconds += omp_get_wtime() - t0;
+    run(A, b, x, s, rep);
+    rep.pattern_reused = false;
+    served_ = 1;
+    first_iterations_ = last_iterations_ = rep.iterations - before;
+    built_matrix_ = A;
+    return rep;
+  }
+
+  void saveState(Checkpoint& c, const std::string& k) const override {
+    c.putScalar<std::int64_t>(k + "rows", built_matrix_.rows());
+    c.put(k + "outer", std::vector<std::int32_t>(built_matrix_.outerIndexPtr(),
+                                                 built_matrix_.outerIndexPtr() + built_matrix_.rows() + 1));
+    c.put(k + "inner", std::vector<std::int32_t>(built_matrix_.innerIndexPtr(),
+                                                 built_matrix_.innerIndexPtr() + built_matrix_.nonZeros()));
+    c.put(k + "values",
+          std::vector<double>(built_matrix_.valuePtr(), built_matrix_.valuePtr() + built_matrix_.nonZeros()));
+    c.put(k + "keys", built_keys_);
+    c.putScalar<double>(k + "theta", theta_);
+    c.put(k + "counts", std::vector<std::int32_t>{served_, first_iterations_, last_iterations_});
+  }
+
+  // The hierarchy is rebuilt from the saved matrix: the same matrix at the
+  // same thread count gives the same hierarchy, so the resumed run's
+  // preconditioner is the one the uninterrupted run had.
+  void restoreState(const Checkpoint& c, const std::string& k) override {
+    const auto n = c.getScalar<std::int64_t>(k + "rows");
+    if (n < 0 || n > (std::int64_t{1} << 31)) c.fail("record '" + k + "rows' is out of range");
+    const auto outer = c.get<std::int32_t>(k + "outer", static_cast<std::size_t>(n) + 1);
+    const auto inner = c.get<std::int32_t>(k + "inner");
+    const auto values = c.get<double>(k + "values", inner.size());
+    const auto keys = c.get<std::int64_t>(k + "keys");
+    const auto counts = c.get<std::int32_t>(k + "counts", 3);
+    bool ok = outer.front() == 0 && static_cast<std::size_t>(outer.back()) == inner.size() &&
+              (keys.empty() || keys.size() == static_cast<std::size_t>(n));
+    for (std::size_t r = 0; ok && r + 1 < outer.size(); ++r) ok = outer[r] <= outer[r + 1];
+    for (const auto col : inner) ok = ok && col >= 0 && col < n;
+    if (!ok) c.fail("the kept multigrid matrix '" + k + "' is inconsistent");
+    SparseMatrixR A(n, n);
+    A.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+    std::copy(outer.begin(), outer.end(), A.outerIndexPtr());
+    std::copy(inner.begin(), inner.end(), A.innerIndexPtr());
+    std::copy(values.begin(), values.end(), A.valuePtr());
+    theta_ = c.getScalar<double>(k + "theta");
+    if (n > 0) hierarchy_.build(A, theta_);
+    built_matrix_ = std::move(A);
+    built_keys_ = keys;
+    served_ = counts[0];
+    first_iterations_ = counts[1];
+    last_iterations_ = counts[2];
+  }
+
+ private:
+  void run(const SparseMatrixR& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, const LinearSolverSettings& s,
+           LinearSolveReport& rep) {
+    cg_.compute(A);
+    cg_.setTolerance(s.tolerance);
+    cg_.setMaxIterations(s.max_iterations);
+    x = cg_.solveWithGuess(b, x);
+    rep.iterations += static_cast<int>(cg_.iterations());
+    rep.residual = cg_.error();
+    rep.converged = cg_.info() == Eigen::Success && x.allFinite();
+  }
+
+  AmgHierarchy hierarchy_;
+  SparseMatrixR built_matrix_;  ///< the hierarchy's matrix, kept for checkpoints
+  RowKeys built_keys_;
+  double theta_ = -1.0;
+  int served_ = 0, first_iterations_ = 0, last_iterations_ = 0;
+  Eigen::ConjugateGradient<SparseMatrixR, Eigen::Lower | Eigen::Upper, ReusedAmgPreconditioner> cg_;
 };
 
 // Sparse direct Cholesky. A is symmetric, so its row-major arrays are also
@@ -251,7 +422,7 @@ class Cholmod : public LinearSolver {
  public:
   Cholmod() { llt_.setMode(Eigen::CholmodAuto); }
   LinearSolveReport solve(const SparseMatrixR& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                          const LinearSolverSettings& s) override {
+                          const LinearSolverSettings& s, const RowKeys&) override {
     LinearSolveReport rep;
     if (A.rows() == 0) return rep;
     const double t0 = omp_get_wtime();

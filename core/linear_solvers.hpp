@@ -15,6 +15,8 @@
 //                 (algebraic multigrid; Henson & Yang 2002, Appl. Numer. Math.
 //                 41, 155) with a symmetric smoother, so the preconditioner is
 //                 SPD and the iteration count is nearly independent of N.
+//                 The hierarchy may serve several steps (amg_reuse_steps),
+//                 mapped onto the new rows by their keys.
 //  - "cholmod"    sparse direct Cholesky (SuiteSparse's CHOLMOD through Eigen's
 //                 CholmodSupport; Chen, Davis, Hager & Rajamanickam 2008). The
 //                 fill-reducing ordering and symbolic factorisation are kept
@@ -25,11 +27,14 @@
 // Every solver is deterministic at a fixed thread count.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace mps2d {
+
+class Checkpoint;
 
 using SparseMatrixR = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
@@ -37,15 +42,26 @@ struct LinearSolverSettings {
   double tolerance = 1e-8;        ///< relative residual |b - A x| / |b|
   int max_iterations = 2000;      ///< CG iteration limit
   double amg_strong_threshold = 0.5;  ///< BoomerAMG strength of connection (theta)
+  /// cg_amg: a hierarchy serves at most this many solves (1: rebuilt for
+  /// every matrix). Reuse needs row keys (LinearSolver::solve).
+  int amg_reuse_steps = 1;
+  /// cg_amg: rebuild early when a solve takes more than this many times the
+  /// iterations of the first solve on the current hierarchy.
+  double amg_rebuild_growth = 1.5;
 };
 
 struct LinearSolveReport {
-  int iterations = 0;        ///< CG iterations (0 for a direct solve)
+  int iterations = 0;        ///< CG iterations (0 for a direct solve; all attempts)
   double residual = 0.0;     ///< relative residual reached
   bool converged = true;
   double setup_seconds = 0;  ///< preconditioner set-up or factorisation, wall
-  bool pattern_reused = false;  ///< the symbolic analysis of the last solve was reused
+  bool pattern_reused = false;  ///< the symbolic analysis (or, cg_amg, the hierarchy) of the last solve was reused
 };
+
+/// Stable identity of each row (e.g. the particle id of each unknown), so set-up
+/// work from an earlier matrix whose rows were other particles can be mapped
+/// onto the new one. Empty: rows have no identity across calls.
+using RowKeys = std::vector<std::int64_t>;
 
 /// One solver of A x = b, A SPD with both triangles stored. It may keep
 /// set-up work (an ordering, a symbolic factorisation) between calls, and
@@ -56,7 +72,18 @@ class LinearSolver {
   /// On entry x is the initial guess (used by the iterative solvers); on
   /// exit, the solution.
   virtual LinearSolveReport solve(const SparseMatrixR& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                                  const LinearSolverSettings& s) = 0;
+                                  const LinearSolverSettings& s, const RowKeys& keys) = 0;
+  LinearSolveReport solve(const SparseMatrixR& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                          const LinearSolverSettings& s) {
+    return solve(A, b, x, s, RowKeys{});
+  }
+  /// Set-up work kept across solves that changes the next solve's numbers
+  /// (cg_amg's kept hierarchy: its matrix and keys), under keys starting with
+  /// `prefix`, so a resumed run continues bit for bit. Solvers whose kept
+  /// work only depends on the current matrix store nothing.
+  virtual void saveState(Checkpoint&, const std::string& /*prefix*/) const {}
+  /// Throws CheckpointError for an inconsistent record.
+  virtual void restoreState(const Checkpoint&, const std::string& /*prefix*/) {}
 };
 
 std::vector<std::string> linearSolverNames();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "checkpoint.hpp"
 #include "operators.hpp"
 
 namespace mps2d {
@@ -20,10 +21,12 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
   const std::size_t N = p.size();
   row_of_.assign(N, -1);
   particle_of_row_.clear();
+  key_of_row_.clear();
   for (std::size_t i = 0; i < N; ++i)
     if (carriesPressure(p.role[i]) && !p.free_surface[i]) {
       row_of_[i] = static_cast<long>(particle_of_row_.size());
       particle_of_row_.push_back(i);
+      key_of_row_.push_back(p.id[i]);
     }
   const std::size_t M = particle_of_row_.size();
   const double c = 2.0 * kDim / (kc.lambda * kc.n0_lap);  // eq 6
@@ -112,8 +115,9 @@ PressureReport PressureSolver::solve(Particles& p, const PressureSettings& s) {
     solver_name_ = s.linear_solver;
   }
   if (M > 0) {
-    const LinearSolverSettings ls{s.cg_tolerance, s.cg_max_iterations, s.amg_strong_threshold};
-    const LinearSolveReport r = solver_->solve(A_, b_, x_, ls);
+    const LinearSolverSettings ls{s.cg_tolerance, s.cg_max_iterations, s.amg_strong_threshold, s.amg_reuse_steps,
+                                  s.amg_rebuild_growth};
+    const LinearSolveReport r = solver_->solve(A_, b_, x_, ls, key_of_row_);
     rep.iterations = r.iterations;
     rep.residual = r.residual;
     rep.converged = r.converged && x_.allFinite();
@@ -126,6 +130,26 @@ PressureReport PressureSolver::solve(Particles& p, const PressureSettings& s) {
     p.pressure[particle_of_row_[r]] = (s.clip_negative && v < 0.0) ? 0.0 : v;
   }
   return rep;
+}
+
+void PressureSolver::saveState(Checkpoint& c) const {
+  if (!solver_) return;
+  c.putString("sim.pressure_solver.name", solver_name_);
+  solver_->saveState(c, "sim.pressure_solver.");
+}
+
+void PressureSolver::restoreState(const Checkpoint& c) {
+  solver_.reset();
+  solver_name_.clear();
+  if (!c.has("sim.pressure_solver.name")) return;
+  const std::string name = c.getString("sim.pressure_solver.name");
+  try {
+    solver_ = makeLinearSolver(name);
+  } catch (const std::invalid_argument& e) {
+    c.fail(e.what());
+  }
+  solver_->restoreState(c, "sim.pressure_solver.");
+  solver_name_ = name;
 }
 
 }  // namespace mps2d

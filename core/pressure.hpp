@@ -54,6 +54,8 @@ struct PressureSettings {
   int cg_max_iterations = 2000;
   std::string linear_solver = "cg_jacobi";  ///< one of linearSolverNames()
   double amg_strong_threshold = 0.5;        ///< BoomerAMG theta, for cg_amg
+  int amg_reuse_steps = 1;                  ///< cg_amg: steps one hierarchy serves at most
+  double amg_rebuild_growth = 1.5;          ///< cg_amg: rebuild when iterations grow by this factor
   bool clip_negative = true;      ///< P < 0 -> 0 after the solve
 };
 
@@ -77,6 +79,10 @@ class PressureSolver {
   /// std::invalid_argument for an unknown solver name.
   PressureReport solve(Particles& p, const PressureSettings& s);
 
+  /// The linear solver's kept set-up work (LinearSolver::saveState), under "sim.pressure_solver.".
+  void saveState(Checkpoint& c) const;
+  void restoreState(const Checkpoint& c);
+
   const SparseMatrixR& matrix() const { return A_; }
   const Eigen::VectorXd& rhs() const { return b_; }
   /// Particle index of each unknown.
@@ -87,6 +93,7 @@ class PressureSolver {
   Eigen::VectorXd b_, x_;
   std::vector<long> row_of_;
   std::vector<std::size_t> particle_of_row_;
+  RowKeys key_of_row_;  ///< particle id of each unknown: lets cg_amg map a kept hierarchy onto new rows
   std::vector<double> div_;
   std::string solver_name_;
   std::unique_ptr<LinearSolver> solver_;  ///< kept across steps: it may reuse set-up work

@@ -54,6 +54,7 @@ void Simulation::saveState(Checkpoint& c) const {
     c.put(k + ".state", st);
   }
   c.putScalar<std::uint64_t>("sim.bodies", bodies_.size());
+  ppe_.saveState(c);
 }
 
 void Simulation::restoreState(const Checkpoint& c) {
@@ -110,6 +111,7 @@ void Simulation::restoreState(const Checkpoint& c) {
   std::vector<std::vector<double>> states;
   for (const auto& b : bodies_) states.push_back(c.get<double>("body." + b->name() + ".state"));
 
+  ppe_.restoreState(c);  // rebuilds cg_amg's kept hierarchy; throws on a bad record
   // Everything read and checked: commit.
   try {
     for (std::size_t k = 0; k < bodies_.size(); ++k) bodies_[k]->restoreState(states[k]);

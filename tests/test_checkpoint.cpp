@@ -231,7 +231,12 @@ INSTANTIATE_TEST_SUITE_P(
              {"body.barge.model=passive_solid", "time.adaptive=true", "time.dt=2e-3", "time.courant=0.05"}},
         Case{"passive_solid_moored",
              {"body.barge.model=passive_solid", "body.barge.springs=0.05 0.0 -0.15 -0.05 200 0.2",
-              "body.barge.linear_damping=5"}}),
+              "body.barge.linear_damping=5"}},
+        // A multigrid hierarchy kept over 7 steps: step 53 is mid-way
+        // through one, which the checkpoint must carry over.
+        Case{"passive_solid_amg_reuse",
+             {"body.barge.model=passive_solid", "solver.linear_solver=cg_amg", "solver.amg_reuse_steps=7",
+              "solver.amg_rebuild_growth=3"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // A checkpoint taken at an interval, then the run went on (and wrote more

@@ -191,3 +191,53 @@ TEST(LinearSolvers, UnknownNameListsTheValidOnes) {
     for (const auto& n : linearSolverNames()) EXPECT_NE(m.find(n), std::string::npos) << m;
   }
 }
+
+// cg_amg with a kept hierarchy (solver.amg_reuse_steps): the hierarchy of one
+// matrix preconditions the next, mapped by row keys; rows the old matrix did
+// not have get the Jacobi preconditioner. The preconditioner stays SPD, so CG
+// must still reach the tolerance on a matrix whose rows are other particles
+// in another order; and a hierarchy is reused only up to amg_reuse_steps.
+TEST(LinearSolvers, AmgHierarchyIsReusedAcrossChangedRowsAndStillConverges) {
+  const System& sys = collapsingColumnSystem();
+  const Eigen::Index n = sys.A.rows();
+  RowKeys keys(static_cast<std::size_t>(n));
+  for (Eigen::Index r = 0; r < n; ++r) keys[static_cast<std::size_t>(r)] = 1000 + r;
+  LinearSolverSettings ls;
+  ls.tolerance = 1e-10;
+  ls.amg_reuse_steps = 3;
+  ls.amg_rebuild_growth = 100.0;
+  auto solver = makeLinearSolver("cg_amg");
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  const LinearSolveReport r1 = solver->solve(sys.A, sys.b, x, ls, keys);
+  EXPECT_FALSE(r1.pattern_reused);
+  // The next "step": the first 20 rows gone (now free surface, say), the
+  // rest reversed in order, and a diagonal shift.
+  const Eigen::Index m = n - 20;
+  std::vector<Eigen::Triplet<double>> t;
+  for (Eigen::Index r = 20; r < n; ++r)
+    for (SparseMatrixR::InnerIterator it(sys.A, r); it; ++it)
+      if (it.col() >= 20) t.emplace_back(n - 1 - r, n - 1 - it.col(), it.value() * (r == it.col() ? 1.2 : 1.0));
+  SparseMatrixR A2(m, m);
+  A2.setFromTriplets(t.begin(), t.end());
+  Eigen::VectorXd b2(m);
+  RowKeys keys2(static_cast<std::size_t>(m));
+  for (Eigen::Index r = 20; r < n; ++r) {
+    b2[n - 1 - r] = sys.b[r];
+    keys2[static_cast<std::size_t>(n - 1 - r)] = keys[static_cast<std::size_t>(r)];
+  }
+  keys2[0] = 5;  // one row no earlier matrix had: Jacobi on it
+  for (int step = 2; step <= 4; ++step) {
+    Eigen::VectorXd x2 = Eigen::VectorXd::Zero(m);
+    const LinearSolveReport r2 = solver->solve(A2, b2, x2, ls, keys2);
+    EXPECT_TRUE(r2.converged) << step;
+    EXPECT_LE(relResidual(A2, b2, x2), 1.01e-10) << step;
+    // Solves 2 and 3 reuse the first hierarchy; the 4th would be its 4th
+    // solve (> amg_reuse_steps = 3), so it is rebuilt.
+    EXPECT_EQ(r2.pattern_reused, step <= 3) << step;
+    std::printf("  solve %d: %d iterations, hierarchy %s\n", step, r2.iterations,
+                r2.pattern_reused ? "reused" : "rebuilt");
+  }
+  // Without keys nothing is reused.
+  Eigen::VectorXd x3 = Eigen::VectorXd::Zero(m);
+  EXPECT_FALSE(solver->solve(A2, b2, x3, ls).pattern_reused);
+}
