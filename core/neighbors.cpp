@@ -1,5 +1,7 @@
 #include "neighbors.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -78,8 +80,11 @@ void findNeighbors(const std::vector<Vec2>& pos, double radius, CellGrid& grid, 
   const auto& so = grid.sorted();
   const long nx = static_cast<long>(grid.nx()), ny = static_cast<long>(grid.ny());
 
-  // Two passes (count, then fill) so every thread writes only its own rows.
-  auto visit = [&](std::size_t i, auto&& emit) {
+  // One pass: each thread appends the rows of its own contiguous block of i
+  // (static schedule) to its own buffer, then the blocks are copied into
+  // place. A row's content depends only on i, so the list is the same at
+  // any thread count.
+  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& row_out) {
     const std::size_t c = grid.cellOf(pos[i]);
     const long cx = static_cast<long>(c % grid.nx()), cy = static_cast<long>(c / grid.nx());
     for (long yy = std::max(0L, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
@@ -89,24 +94,32 @@ void findNeighbors(const std::vector<Vec2>& pos, double radius, CellGrid& grid, 
           const std::uint32_t j = so[k];
           if (j == i) continue;
           const double d2 = (pos[j] - pos[i]).squaredNorm();
-          if (d2 < r2max) emit(j);
+          if (d2 < r2max) row_out.push_back(j);
         }
       }
   };
   out.offset.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t cnt = 0;
-    visit(i, [&](std::uint32_t) { ++cnt; });
-    out.offset[i + 1] = cnt;
+  auto& bufs = grid.scratch();
+  bufs.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  std::vector<std::size_t> first(bufs.size(), n);
+#pragma omp parallel
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    auto& mine = bufs[t];
+    mine.clear();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (first[t] == n) first[t] = i;
+      const std::size_t before = mine.size();
+      visit(i, mine);
+      out.offset[i + 1] = mine.size() - before;
+    }
   }
   std::partial_sum(out.offset.begin(), out.offset.end(), out.offset.begin());
   out.index.resize(out.offset[n]);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t k = out.offset[i];
-    visit(i, [&](std::uint32_t j) { out.index[k++] = j; });
-  }
+#pragma omp parallel for schedule(static, 1)
+  for (std::size_t t = 0; t < bufs.size(); ++t)
+    if (first[t] < n) std::copy(bufs[t].begin(), bufs[t].end(), out.index.begin() + static_cast<long>(out.offset[first[t]]));
 }
 
 void findNeighborsBruteForce(const std::vector<Vec2>& pos, double radius, NeighborList& out) {

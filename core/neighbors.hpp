@@ -37,6 +37,8 @@ class CellGrid {
   /// Particles of cell c: sorted_[start_[c] .. start_[c+1]).
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }
   const std::vector<std::size_t>& start() const { return start_; }
+  /// Per-thread row buffers of findNeighbors, kept to spare reallocation.
+  std::vector<std::vector<std::uint32_t>>& scratch() { return scratch_; }
 
  private:
   Vec2 origin_{0, 0};
@@ -44,6 +46,7 @@ class CellGrid {
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<std::size_t> start_;
   std::vector<std::uint32_t> sorted_;
+  std::vector<std::vector<std::uint32_t>> scratch_;
 };
 
 /// Every j != i with |r_j - r_i| < radius, for all i (threaded over i).

@@ -1,6 +1,7 @@
 #include "operators.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace mps2d {
@@ -11,9 +12,15 @@ void numberDensity(const Particles& p, const NeighborList& nb, const KernelConst
   n.assign(N, 0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i) {
+    // Pairs beyond re are skipped on the squared distance: the list reaches
+    // re_lap + skin, so most of its pairs are outside re_n, and the square
+    // root is the costly part.
+    const double re2 = kc.re_n * kc.re_n;
     double s = 0.0;
-    for (std::size_t k = nb.begin(i); k < nb.end(i); ++k)
-      s += weight(kc.type, (p.pos[nb.index[k]] - p.pos[i]).norm(), kc.re_n);
+    for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
+      const double r2 = (p.pos[nb.index[k]] - p.pos[i]).squaredNorm();
+      if (r2 < re2) s += weight(kc.type, std::sqrt(r2), kc.re_n);
+    }
     n[i] = s;
   }
 }
@@ -39,7 +46,15 @@ void pressureGradient(const Particles& p, const NeighborList& nb, const KernelCo
   const std::size_t N = p.size();
   grad.assign(N, Vec2::Zero());
   const double c = kDim / kc.n0;
-#pragma omp parallel for schedule(static)
+  const double re2 = kc.re_n * kc.re_n;
+  struct Near {
+    Vec2 rij;
+    double r2, pj;
+  };
+#pragma omp parallel
+  {
+  std::vector<Near> near;
+#pragma omp for schedule(static)
   for (std::size_t i = 0; i < N; ++i) {
     if (p.role[i] != only) continue;
     // Pressure of neighbour j as i sees it (nullopt-like: false when j does not enter).
@@ -52,21 +67,26 @@ void pressureGradient(const Particles& p, const NeighborList& nb, const KernelCo
       pj = dummies.pressureOf(p, i, j);
       return true;
     };
+    // One pass over the list gathers the neighbours inside re_n with their
+    // pressure and finds P_min; eq 4 then runs over that short gather.
     double pmin = p.pressure[i], pj = 0.0;
-    for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
-      const auto j = nb.index[k];
-      if ((p.pos[j] - p.pos[i]).norm() < kc.re_n && pressureOf(j, pj)) pmin = std::min(pmin, pj);
-    }
-    Vec2 g = Vec2::Zero();
+    near.clear();
     for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
       const auto j = nb.index[k];
       const Vec2 rij = p.pos[j] - p.pos[i];
       const double r2 = rij.squaredNorm();
-      const double w = weight(kc.type, std::sqrt(r2), kc.re_n);
-      if (w <= 0.0 || r2 <= 0.0 || !pressureOf(j, pj)) continue;
-      g += (pj - pmin) / r2 * w * rij;
+      if (!(r2 < re2) || !pressureOf(j, pj)) continue;
+      pmin = std::min(pmin, pj);
+      near.push_back({rij, r2, pj});
+    }
+    Vec2 g = Vec2::Zero();
+    for (const auto& q : near) {
+      const double w = weight(kc.type, std::sqrt(q.r2), kc.re_n);
+      if (w <= 0.0 || q.r2 <= 0.0) continue;
+      g += (q.pj - pmin) / q.r2 * w * q.rij;
     }
     grad[i] = c * g;
+  }
   }
 }
 
@@ -132,6 +152,7 @@ void velocityDivergence(const Particles& p, const NeighborList& nb, const Kernel
   const std::size_t N = p.size();
   div.assign(N, 0.0);
   const double c = kDim / kc.n0;
+  const double re2 = kc.re_n * kc.re_n;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i) {
     if (!carriesPressure(p.role[i])) continue;
@@ -141,6 +162,7 @@ void velocityDivergence(const Particles& p, const NeighborList& nb, const Kernel
       const auto j = nb.index[k];
       const Vec2 rij = p.pos[j] - p.pos[i];
       const double r2 = rij.squaredNorm();
+      if (!(r2 < re2)) continue;
       const double w = weight(kc.type, std::sqrt(r2), kc.re_n);
       if (w > 0.0 && r2 > 0.0) s += (velocityOf(j) - ui).dot(rij) / r2 * w;
     }

@@ -1,6 +1,7 @@
 #include "pressure.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "checkpoint.hpp"
@@ -37,28 +38,20 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
     velocityDivergence(p, nb, kc, shift ? Vec2(dt * dummies.gravity) : Vec2::Zero(), shift ? dt : 0.0, div_);
   }
 
-  // Pass 1: entries per row (diagonal + unknown neighbours inside re_lap).
-  std::vector<int> nnz(M + 1, 0);
-#pragma omp parallel for schedule(static)
+  // One pass over the neighbour list writes every row into room for all its
+  // neighbours (row r of particle i starts at cap[r], the sum of the list
+  // lengths before it); a copy then packs the rows into A's compressed
+  // storage. Each row is sorted by column as Eigen's storage needs.
+  std::vector<std::size_t> cap(M + 1, 0);
   for (std::size_t r = 0; r < M; ++r) {
     const std::size_t i = particle_of_row_[r];
-    int cnt = 1;
-    for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
-      const auto j = nb.index[k];
-      if (row_of_[j] >= 0 && (p.pos[j] - p.pos[i]).norm() < kc.re_lap) ++cnt;
-    }
-    nnz[r + 1] = cnt;
+    cap[r + 1] = cap[r] + (nb.end(i) - nb.begin(i)) + 1;
   }
-  for (std::size_t r = 0; r < M; ++r) nnz[r + 1] += nnz[r];
-
-  A_.resize(static_cast<Eigen::Index>(M), static_cast<Eigen::Index>(M));
-  A_.resizeNonZeros(nnz[M]);
-  std::copy(nnz.begin(), nnz.end(), A_.outerIndexPtr());
+  col_tmp_.resize(cap[M]);
+  val_tmp_.resize(cap[M]);
+  std::vector<int> nnz(M + 1, 0);
   b_.resize(static_cast<Eigen::Index>(M));
-  int* inner = A_.innerIndexPtr();
-  double* val = A_.valuePtr();
-
-  // Pass 2: values, each row sorted by column as Eigen's compressed storage needs.
+  const double re2 = kc.re_lap * kc.re_lap;
 #pragma omp parallel
   {
     std::vector<std::pair<int, double>> row;
@@ -69,9 +62,11 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
       double diag = diag_extra, known = 0.0;
       for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
         const auto j = nb.index[k];
+        const double r2 = (p.pos[j] - p.pos[i]).squaredNorm();
+        if (!(r2 < re2)) continue;
         const bool dummy = !carriesPressure(p.role[j]);
         if (dummy && !dummies.neumann) continue;
-        const double w = weight(kc.type, (p.pos[j] - p.pos[i]).norm(), kc.re_lap);
+        const double w = weight(kc.type, std::sqrt(r2), kc.re_lap);
         if (w <= 0.0) continue;
         const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
         if (dummy) {
@@ -91,16 +86,29 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
       if (pinned) diag = 1.0;
       row.emplace_back(static_cast<int>(r), diag);
       std::sort(row.begin(), row.end());
-      int at = nnz[r];
+      std::size_t at = cap[r];
       for (const auto& [col, v] : row) {
-        inner[at] = col;
-        val[at] = v;
+        col_tmp_[at] = col;
+        val_tmp_[at] = v;
         ++at;
       }
+      nnz[r + 1] = static_cast<int>(row.size());
       const double dn = (p.number_density[i] - kc.n0) / (kc.n0 * dt * dt);
       b_[static_cast<Eigen::Index>(r)] =
           pinned ? 0.0 : known + (s.source == SourceTerm::Standard ? s.relaxation * dn : -div_[i] / dt + s.gamma * dn);
     }
+  }
+  for (std::size_t r = 0; r < M; ++r) nnz[r + 1] += nnz[r];
+  A_.resize(static_cast<Eigen::Index>(M), static_cast<Eigen::Index>(M));
+  A_.resizeNonZeros(nnz[M]);
+  std::copy(nnz.begin(), nnz.end(), A_.outerIndexPtr());
+  int* inner = A_.innerIndexPtr();
+  double* val = A_.valuePtr();
+#pragma omp parallel for schedule(static)
+  for (std::size_t r = 0; r < M; ++r) {
+    const auto len = static_cast<std::size_t>(nnz[r + 1] - nnz[r]);
+    std::copy_n(col_tmp_.begin() + static_cast<long>(cap[r]), len, inner + nnz[r]);
+    std::copy_n(val_tmp_.begin() + static_cast<long>(cap[r]), len, val + nnz[r]);
   }
 }
 

@@ -95,6 +95,8 @@ class PressureSolver {
   std::vector<std::size_t> particle_of_row_;
   RowKeys key_of_row_;  ///< particle id of each unknown: lets cg_amg map a kept hierarchy onto new rows
   std::vector<double> div_;
+  std::vector<int> col_tmp_;     ///< assembly scratch: rows before packing
+  std::vector<double> val_tmp_;
   std::string solver_name_;
   std::unique_ptr<LinearSolver> solver_;  ///< kept across steps: it may reuse set-up work
 };
