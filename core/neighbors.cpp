@@ -55,6 +55,8 @@ void CellGrid::build(const std::vector<Vec2>& pos, double cell_size) {
   sorted_.resize(pos.size());
   std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
   for (std::size_t i = 0; i < pos.size(); ++i) sorted_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
+  sorted_pos_.resize(pos.size());
+  for (std::size_t k = 0; k < pos.size(); ++k) sorted_pos_[k] = pos[sorted_[k]];
 }
 
 std::size_t CellGrid::cellOf(const Vec2& x) const {
@@ -78,6 +80,7 @@ void findNeighbors(const std::vector<Vec2>& pos, double radius, CellGrid& grid, 
   const double r2max = radius * radius;
   const auto& st = grid.start();
   const auto& so = grid.sorted();
+  const auto& sp = grid.sortedPositions();
   const long nx = static_cast<long>(grid.nx()), ny = static_cast<long>(grid.ny());
 
   // One pass: each thread appends the rows of its own contiguous block of i
@@ -87,16 +90,17 @@ void findNeighbors(const std::vector<Vec2>& pos, double radius, CellGrid& grid, 
   auto visit = [&](std::size_t i, std::vector<std::uint32_t>& row_out) {
     const std::size_t c = grid.cellOf(pos[i]);
     const long cx = static_cast<long>(c % grid.nx()), cy = static_cast<long>(c / grid.nx());
-    for (long yy = std::max(0L, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
-      for (long xx = std::max(0L, cx - 1); xx <= std::min(nx - 1, cx + 1); ++xx) {
-        const std::size_t cc = static_cast<std::size_t>(yy * nx + xx);
-        for (std::size_t k = st[cc]; k < st[cc + 1]; ++k) {
-          const std::uint32_t j = so[k];
-          if (j == i) continue;
-          const double d2 = (pos[j] - pos[i]).squaredNorm();
-          if (d2 < r2max) row_out.push_back(j);
-        }
+    const Vec2 xi = pos[i];
+    // The three cells of a grid row are consecutive in the sorted order, so
+    // each row of the 3 x 3 block is one run of the sorted positions.
+    const long x0 = std::max(0L, cx - 1), x1 = std::min(nx - 1, cx + 1);
+    for (long yy = std::max(0L, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy) {
+      const std::size_t k0 = st[static_cast<std::size_t>(yy * nx + x0)], k1 = st[static_cast<std::size_t>(yy * nx + x1) + 1];
+      for (std::size_t k = k0; k < k1; ++k) {
+        const double d2 = (sp[k] - xi).squaredNorm();
+        if (d2 < r2max && so[k] != i) row_out.push_back(so[k]);
       }
+    }
   };
   out.offset.assign(n + 1, 0);
   auto& bufs = grid.scratch();

@@ -37,6 +37,8 @@ class CellGrid {
   /// Particles of cell c: sorted_[start_[c] .. start_[c+1]).
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }
   const std::vector<std::size_t>& start() const { return start_; }
+  /// Positions in the sorted order (a contiguous copy: the search reads these).
+  const std::vector<Vec2>& sortedPositions() const { return sorted_pos_; }
   /// Per-thread row buffers of findNeighbors, kept to spare reallocation.
   std::vector<std::vector<std::uint32_t>>& scratch() { return scratch_; }
 
@@ -46,6 +48,7 @@ class CellGrid {
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<std::size_t> start_;
   std::vector<std::uint32_t> sorted_;
+  std::vector<Vec2> sorted_pos_;
   std::vector<std::vector<std::uint32_t>> scratch_;
 };
 
