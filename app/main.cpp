@@ -168,9 +168,11 @@ int runCommand(int argc, char** argv) {
     ctl.overrides = a.sets;
     ctl.resume = !a.resume.empty();
     const auto s = mps2d::runScene(d, a.outdir, ctl);
-    std::printf("%s: %ld steps to t = %.6g s, %zu particles, %.2f s wall (%.3g particle-steps/s), %ld CG iterations\n",
+    std::printf("%s: %ld steps to t = %.6g s, %zu particles, %.2f s wall (%.3g particle-steps/s), %ld CG iterations "
+                "(%s)\n",
                 s.completed ? "completed" : "FAILED", s.steps, s.sim_time, s.particles, s.wall_seconds,
-                s.wall_seconds > 0 ? double(s.particles) * double(s.steps) / s.wall_seconds : 0.0, s.cg_iterations);
+                s.wall_seconds > 0 ? double(s.particles) * double(s.steps) / s.wall_seconds : 0.0, s.cg_iterations,
+                s.linear_solver.empty() ? "no pressure solve" : s.linear_solver.c_str());
     std::printf("output: %s\n        %s\n        %s\n", s.h5.c_str(), s.xdmf.c_str(), s.csv.c_str());
     if (!s.completed) {
       std::cerr << "mps2d: run failed " << s.failure << "\n"

@@ -174,6 +174,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
     out.setAttribute("status", std::string("failed: ") + e.what());
   }
   sum.steps = sim.stepCount();
+  sum.linear_solver = sim.pressureSolver().linearSolverInUse();
   sum.sim_time = sim.time();
   sum.wall_seconds = omp_get_wtime() - t0 + loop.wall_seconds;
   sum.phases = sim.phaseTimes();

@@ -31,6 +31,7 @@ struct RunSummary {
   double wall_seconds = 0.0;
   long cg_iterations = 0;
   std::size_t particles = 0;
+  std::string linear_solver;  ///< the pressure solve in use (what "auto" picked)
   PhaseTimes phases;
   std::filesystem::path h5, xdmf, csv;
 };

@@ -63,11 +63,14 @@ void declareSolver(po::options_description& d) {
                     "alpha of Ikeda et al. (2001): adds -(rho alpha/dt^2) P to eq 9; 0 is incompressible");
   addOption<double>(d, "solver", "cg_tolerance", 1e-8, "", "relative residual at which CG stops");
   addOption<int>(d, "solver", "cg_max_iterations", 2000, "", "CG iteration limit; not converging stops the run");
-  addOption<std::string>(d, "solver", "linear_solver", "cg_jacobi", "",
-                         "pressure solve: cg_jacobi, cg_ichol (incomplete Cholesky), cg_amg (hypre BoomerAMG) or "
+  addOption<std::string>(d, "solver", "linear_solver", "auto", "",
+                         "pressure solve: auto (cg_amg from solver.auto_amg_unknowns unknowns, else cg_jacobi; picked "
+                         "at the first step), cg_jacobi, cg_ichol (incomplete Cholesky), cg_amg (hypre BoomerAMG) or "
                          "cholmod (sparse direct); all stop at cg_tolerance");
+  addOption<int>(d, "solver", "auto_amg_unknowns", 4000, "",
+                 "linear_solver = auto: systems of at least this many unknowns use cg_amg");
   addOption<double>(d, "solver", "amg_strong_threshold", 0.5, "", "BoomerAMG strength threshold, for cg_amg");
-  addOption<int>(d, "solver", "amg_reuse_steps", 1, "",
+  addOption<int>(d, "solver", "amg_reuse_steps", 10, "",
                  "cg_amg: steps one multigrid hierarchy serves at most (1: rebuilt every step)");
   addOption<double>(d, "solver", "amg_rebuild_growth", 1.5, "",
                     "cg_amg: rebuild the hierarchy early when a solve takes this many times the iterations of its "
@@ -330,7 +333,9 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   s.pressure.cg_tolerance = getInRange<double>(vm, src, "solver", "cg_tolerance", 1e-16, 1e-1);
   s.pressure.cg_max_iterations = getInRange<int>(vm, src, "solver", "cg_max_iterations", 1, 10000000);
   s.pressure.clip_negative = getOption<bool>(vm, "solver", "clip_negative_pressure");
-  s.pressure.linear_solver = getChoice(vm, src, "solver", "linear_solver", linearSolverNames());
+  s.pressure.linear_solver = getChoice(vm, src, "solver", "linear_solver", pressureSolverChoices());
+  s.pressure.auto_amg_unknowns =
+      static_cast<std::size_t>(getInRange<int>(vm, src, "solver", "auto_amg_unknowns", 0, 2000000000));
   s.pressure.amg_strong_threshold = getInRange<double>(vm, src, "solver", "amg_strong_threshold", 0.0, 1.0);
   s.pressure.amg_reuse_steps = getInRange<int>(vm, src, "solver", "amg_reuse_steps", 1, 1000);
   s.pressure.amg_rebuild_growth = getInRange<double>(vm, src, "solver", "amg_rebuild_growth", 1.0, 100.0);

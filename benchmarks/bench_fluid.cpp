@@ -384,7 +384,7 @@ int main(int argc, char** argv) {
     for (double l : spacings)
       if (!(l > 0.0)) throw po::error("--l0 must be positive");
     for (const auto& n : solvers) {
-      const auto names = linearSolverNames();
+      const auto names = pressureSolverChoices();
       if (std::find(names.begin(), names.end(), n) == names.end()) {
         std::string valid;
         for (const auto& v : names) valid += (valid.empty() ? "" : ", ") + v;
@@ -472,7 +472,9 @@ int main(int argc, char** argv) {
     }
     // Make each solver once before timing: cg_amg initialises MPI and hypre
     // for the process on first use (about 0.6 s here), a one-time cost.
-    for (const auto& d : descs.front()) makeLinearSolver(d.sim.pressure.linear_solver);
+    // ("auto" may pick cg_amg, so it is initialised for it too.)
+    for (const auto& d : descs.front())
+      makeLinearSolver(d.sim.pressure.linear_solver == "auto" ? "cg_amg" : d.sim.pressure.linear_solver);
     for (int rep = 0; rep < repeats; ++rep)
       for (const Job& j : jobs) {
         Row& row = rows[j.row];

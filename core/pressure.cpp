@@ -17,6 +17,12 @@ SourceTerm sourceTermFromName(const std::string& name) {
 
 std::vector<std::string> sourceTermNames() { return {"standard", "tanaka_masunaga"}; }
 
+std::vector<std::string> pressureSolverChoices() {
+  std::vector<std::string> v{"auto"};
+  for (const auto& n : linearSolverNames()) v.push_back(n);
+  return v;
+}
+
 void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const KernelConstants& kc,
                               const PressureSettings& s, const DummyPressure& dummies, double dt) {
   const std::size_t N = p.size();
@@ -118,9 +124,14 @@ PressureReport PressureSolver::solve(Particles& p, const PressureSettings& s) {
   rep.unknowns = M;
   x_.resize(static_cast<Eigen::Index>(M));
   for (std::size_t r = 0; r < M; ++r) x_[static_cast<Eigen::Index>(r)] = p.pressure[particle_of_row_[r]];
-  if (!solver_ || solver_name_ != s.linear_solver) {
-    solver_ = makeLinearSolver(s.linear_solver);
-    solver_name_ = s.linear_solver;
+  if (!solver_ || requested_ != s.linear_solver) {
+    // Measured crossover (docs/benchmarks.md): cg_amg is faster per step from
+    // about 3,000 unknowns on; below that its set-up does not pay.
+    solver_name_ = s.linear_solver != "auto" ? s.linear_solver
+                   : M >= s.auto_amg_unknowns ? "cg_amg"
+                                              : "cg_jacobi";
+    solver_ = makeLinearSolver(solver_name_);
+    requested_ = s.linear_solver;
   }
   if (M > 0) {
     const LinearSolverSettings ls{s.cg_tolerance, s.cg_max_iterations, s.amg_strong_threshold, s.amg_reuse_steps,
@@ -143,12 +154,14 @@ PressureReport PressureSolver::solve(Particles& p, const PressureSettings& s) {
 void PressureSolver::saveState(Checkpoint& c) const {
   if (!solver_) return;
   c.putString("sim.pressure_solver.name", solver_name_);
+  c.putString("sim.pressure_solver.requested", requested_);
   solver_->saveState(c, "sim.pressure_solver.");
 }
 
 void PressureSolver::restoreState(const Checkpoint& c) {
   solver_.reset();
   solver_name_.clear();
+  requested_.clear();
   if (!c.has("sim.pressure_solver.name")) return;
   const std::string name = c.getString("sim.pressure_solver.name");
   try {
@@ -158,6 +171,7 @@ void PressureSolver::restoreState(const Checkpoint& c) {
   }
   solver_->restoreState(c, "sim.pressure_solver.");
   solver_name_ = name;
+  requested_ = c.getString("sim.pressure_solver.requested");
 }
 
 }  // namespace mps2d

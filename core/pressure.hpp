@@ -45,6 +45,13 @@ enum class SourceTerm { Standard, TanakaMasunaga };
 SourceTerm sourceTermFromName(const std::string& name);  ///< throws std::invalid_argument
 std::vector<std::string> sourceTermNames();
 
+/// Values of solver.linear_solver: "auto" (picks at the first solve of a run,
+/// by its number of unknowns: cg_amg for large systems, where its N-independent
+/// iteration count wins, cg_jacobi for small ones, where the multigrid set-up
+/// and hypre's MPI start-up cost more than they save) and every name of
+/// linearSolverNames().
+std::vector<std::string> pressureSolverChoices();
+
 struct PressureSettings {
   SourceTerm source = SourceTerm::Standard;
   double relaxation = 1.0;        ///< factor on the standard source (1: eq 9 as written) [-]
@@ -52,9 +59,10 @@ struct PressureSettings {
   double compressibility = 0.0;   ///< alpha of Ikeda et al. [1/Pa]
   double cg_tolerance = 1e-8;     ///< relative residual |b - A P| / |b|, for every linear solver
   int cg_max_iterations = 2000;
-  std::string linear_solver = "cg_jacobi";  ///< one of linearSolverNames()
+  std::string linear_solver = "auto";       ///< "auto" or one of linearSolverNames()
+  std::size_t auto_amg_unknowns = 4000;     ///< "auto": cg_amg from this many unknowns, else cg_jacobi
   double amg_strong_threshold = 0.5;        ///< BoomerAMG theta, for cg_amg
-  int amg_reuse_steps = 1;                  ///< cg_amg: steps one hierarchy serves at most
+  int amg_reuse_steps = 10;                 ///< cg_amg: steps one hierarchy serves at most
   double amg_rebuild_growth = 1.5;          ///< cg_amg: rebuild when iterations grow by this factor
   bool clip_negative = true;      ///< P < 0 -> 0 after the solve
 };
@@ -74,7 +82,8 @@ class PressureSolver {
   /// Needs p.number_density and p.free_surface of this step; u* in p.vel.
   void assemble(const Particles& p, const NeighborList& nb, const KernelConstants& kc,
                 const PressureSettings& s, const DummyPressure& dummies, double dt);
-  /// Solves with s.linear_solver, the previous pressure as initial guess;
+  /// Solves with s.linear_solver (for "auto", chosen at the first solve and
+  /// kept for the run), the previous pressure as initial guess;
   /// writes p.pressure (zero on the free surface and on dummies). Throws
   /// std::invalid_argument for an unknown solver name.
   PressureReport solve(Particles& p, const PressureSettings& s);
@@ -87,6 +96,8 @@ class PressureSolver {
   const Eigen::VectorXd& rhs() const { return b_; }
   /// Particle index of each unknown.
   const std::vector<std::size_t>& unknownParticles() const { return particle_of_row_; }
+  /// The linear solver in use (empty before the first solve).
+  const std::string& linearSolverInUse() const { return solver_name_; }
 
  private:
   SparseMatrixR A_;
@@ -97,7 +108,8 @@ class PressureSolver {
   std::vector<double> div_;
   std::vector<int> col_tmp_;     ///< assembly scratch: rows before packing
   std::vector<double> val_tmp_;
-  std::string solver_name_;
+  std::string requested_;    ///< s.linear_solver the solver was made for ("auto" or a name)
+  std::string solver_name_;  ///< the solver in use
   std::unique_ptr<LinearSolver> solver_;  ///< kept across steps: it may reuse set-up work
 };
 
