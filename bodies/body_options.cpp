@@ -10,6 +10,8 @@ namespace mps2d::bodies {
 Restraints BodySpec::makeRestraints() const {
   Restraints r;
   for (const auto& s : springs) r.add(std::make_unique<LinearSpring>(s));
+  for (std::size_t i = 0; i < moorings.size(); ++i)
+    r.add(std::make_unique<TensionLine>(moorings[i], "mooring" + std::to_string(i + 1) + "_T"));
   if (linear_damping > 0.0) r.add(std::make_unique<LinearDamper>(linear_damping));
   if (angular_damping > 0.0) r.add(std::make_unique<AngularDamper>(angular_damping));
   return r;
@@ -58,9 +60,18 @@ void declareRigidBodyOptions(po::options_description& d, const std::string& p) {
   addOption<std::string>(d, p, "springs", "", "",
                          "linear springs 'ax ay bx by k L0; ...': anchor (world) [m], attachment (body frame, from "
                          "the centre) [m], stiffness [N/m per m of depth], rest length [m]");
+  addOption<std::string>(d, p, "moorings", "", "",
+                         "tension-only mooring lines 'ax ay bx by k L0; ...' (as springs): tension k (L - L0) when "
+                         "taut, nothing when slack (L <= L0); series columns mooring1_T, ... [N/m per m of depth]");
+  addOption<std::string>(d, p, "hold", "declared", "",
+                         "which declared holds act: declared (every hinge and mooring line given), hinge (the hinge "
+                         "only, needs hinge_x and hinge_y), moorings (the mooring lines only, needs moorings), free "
+                         "(neither); springs and dampers always act");
   addOption<double>(d, p, "linear_damping", 0.0, "N s/m per m", "linear damper on the centre, F = -c v");
   addOption<double>(d, p, "angular_damping", 0.0, "N m s per m", "angular damper, M = -c omega");
 }
+
+std::vector<std::string> holdNames() { return {"declared", "hinge", "moorings", "free"}; }
 
 BodySpec readRigidBodyOptions(const po::variables_map& vm, const OptionSource& src, const std::string& p,
                               double l0) {
@@ -82,7 +93,17 @@ BodySpec readRigidBodyOptions(const po::variables_map& vm, const OptionSource& s
     badValue(src, joinKey(p, given), getOption<double>(vm, p, given),
              "a hinge needs both hinge_x and hinge_y; " + joinKey(p, other) + " is missing");
   }
-  if (hx) c.hinge = Vec2(finite(vm, src, p, "hinge_x"), finite(vm, src, p, "hinge_y"));
+  const std::string hold = getChoice(vm, src, p, "hold", holdNames());
+  const std::string moorings_text = getOption<std::string>(vm, p, "moorings");
+  b.moorings = parseMoorings(moorings_text, src, joinKey(p, "moorings"));
+  if (hold == "hinge" && !hx)
+    badValue(src, joinKey(p, "hold"), hold, "needs a hinge: give " + joinKey(p, "hinge_x") + " and " +
+                                                joinKey(p, "hinge_y"));
+  if (hold == "moorings" && b.moorings.empty())
+    badValue(src, joinKey(p, "hold"), hold, "needs mooring lines: give " + joinKey(p, "moorings"));
+  if (hx && (hold == "declared" || hold == "hinge"))
+    c.hinge = Vec2(finite(vm, src, p, "hinge_x"), finite(vm, src, p, "hinge_y"));
+  if (hold == "hinge" || hold == "free") b.moorings.clear();
   c.lock_x = getOption<bool>(vm, p, "lock_x");
   c.lock_y = getOption<bool>(vm, p, "lock_y");
   c.lock_rotation = getOption<bool>(vm, p, "lock_rotation");

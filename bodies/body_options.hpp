@@ -17,17 +17,29 @@ struct BodySpec {
   RectangleSpec shape;
   ConstraintSpec constraints;
   std::vector<SpringSpec> springs;
+  std::vector<SpringSpec> moorings;  ///< tension-only lines (TensionLine), after `hold`
   double linear_damping = 0.0;   ///< [N s/m per m of depth]
   double angular_damping = 0.0;  ///< [N m s per m of depth]
 
-  /// The restraint objects of this spec (springs, then dampers).
+  /// The restraint objects of this spec (springs, mooring lines with
+  /// columns mooring1_T, mooring2_T, ..., then dampers).
   Restraints makeRestraints() const;
 };
 
 /// Declares prefix.{model, x, y, width, height, angle, density, vx, vy,
 /// omega, hinge_x, hinge_y, lock_x, lock_y, lock_rotation, springs,
-/// linear_damping, angular_damping}.
+/// moorings, hold, linear_damping, angular_damping}.
+///
+/// `hold` picks which of the declared holds act, so that one scene can
+/// offer a hinged and a moored variant of the same body (the flume's
+/// breakwater, seed section 3.2): `declared` (every hinge and mooring line
+/// given), `hinge` (the hinge only; the mooring lines are not made),
+/// `moorings` (the lines only; the hinge is not made), `free` (neither).
+/// Springs and dampers act in every case.
 void declareRigidBodyOptions(po::options_description& d, const std::string& prefix);
+
+/// Valid values of `hold`.
+std::vector<std::string> holdNames();
 
 /// Reads and checks those keys (InputError naming file, key and value).
 BodySpec readRigidBodyOptions(const po::variables_map& vm, const OptionSource& src, const std::string& prefix,

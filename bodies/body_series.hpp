@@ -2,7 +2,10 @@
 // The time-series columns both body models write, so runs of the two can be
 // compared column by column: state, hydrodynamic load (pressure and
 // viscous, without gravity and restraints, per unit depth, moment about
-// the centre) and, for a restrained body, the restraint load.
+// the centre), for a restrained body the restraint load, for a hinged body
+// the hinge's reaction force, and each restraint's own columns (a mooring
+// line's tension).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,11 +14,14 @@
 
 namespace mps2d::bodies {
 
-/// x y theta vx vy omega Fx Fy Mz [Rx Ry Rz]: [m] [rad] [m/s] [rad/s] [N/m] [N m/m].
-std::vector<std::string> rigidSeriesColumns(bool restrained);
+/// x y theta vx vy omega Fx Fy Mz [Rx Ry Rz] [hinge_Fx hinge_Fy] [mooring1_T ...]:
+/// [m] [rad] [m/s] [rad/s] [N/m] [N m/m] [N/m] [N/m].
+std::vector<std::string> rigidSeriesColumns(const Restraints& restraints, bool hinged);
 
-/// The restraint columns are written when `restraints` is not empty (their
-/// load evaluated at state s), matching rigidSeriesColumns(!restraints.empty()).
-void appendRigidSeries(std::vector<double>& row, const RigidState& s, const Load& hydro, const Restraints& restraints);
+/// The restraint columns (their load and own columns at state s) are
+/// written when `restraints` is not empty, the hinge columns when
+/// `hinge_reaction` holds a value: as rigidSeriesColumns(restraints, hinged).
+void appendRigidSeries(std::vector<double>& row, const RigidState& s, const Load& hydro, const Restraints& restraints,
+                       const std::optional<Vec2>& hinge_reaction);
 
 }  // namespace mps2d::bodies

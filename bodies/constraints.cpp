@@ -41,4 +41,13 @@ void MotionConstraints::enforce(RigidState& s, const RigidState& reference) cons
   projectVelocity(s.centre, s.velocity, s.angular_velocity);
 }
 
+Vec2 hingeReaction(double mass, const Vec2& centre_acceleration, const Vec2& fluid_force, const Vec2& gravity,
+                   const Vec2& restraint_force) {
+  return mass * centre_acceleration - fluid_force - mass * gravity - restraint_force;
+}
+
+Vec2 hingedAcceleration(const Vec2& r, double omega, double alpha) {
+  return rotationVelocity(alpha, r) - omega * omega * r;
+}
+
 }  // namespace mps2d::bodies

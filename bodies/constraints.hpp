@@ -47,4 +47,16 @@ class MotionConstraints {
   Vec2 arm_{0, 0};
 };
 
+/// The force per unit depth [N/m] a hinge exerts on its body, from Newton's
+/// law for the centre (eq 14 with the reaction among the loads):
+///   m a_c = F_fluid + m g + F_r + R   =>   R = m a_c - F_fluid - m g - F_r,
+/// F_fluid the hydrodynamic force, F_r the restraints' force (all per unit
+/// depth). A body at rest in no fluid: R = -m g (the hinge carries its weight).
+Vec2 hingeReaction(double mass, const Vec2& centre_acceleration, const Vec2& fluid_force, const Vec2& gravity,
+                   const Vec2& restraint_force);
+
+/// Acceleration of a point at r = c - h from a fixed hinge on a body turning
+/// at omega with angular acceleration alpha: alpha k x r - omega^2 r.
+Vec2 hingedAcceleration(const Vec2& r, double omega, double alpha);
+
 }  // namespace mps2d::bodies

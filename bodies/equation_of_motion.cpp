@@ -28,6 +28,24 @@ Load EquationOfMotionBody::hullLoad(const Particles& p, const Vec2& gravity) con
   return hullPressureLoad(p, body_.particles(), faces_, body_.l0(), body_.state().angle, body_.state().centre, h);
 }
 
+double EquationOfMotionBody::hingedAlpha(const RigidState& st, double M_h, const Vec2& gravity) const {
+  const Vec2& h = constraints_.hinge();
+  const double m = body_.mass();
+  const double I_h = body_.inertia() + m * (body_.state0().centre - h).squaredNorm();  // parallel axes
+  double M = M_h + cross(st.centre - h, m * gravity);  // eq 15 about the hinge, with gravity
+  if (!restraints_.empty()) M += restraints_.load(st).momentAbout(st.centre, h);
+  return M / I_h;
+}
+
+Vec2 EquationOfMotionBody::hingeReactionAt(const RigidState& s, const Load& hydro, const Vec2& gravity) const {
+  const Vec2& h = constraints_.hinge();
+  const double alpha =
+      constraints_.fixed() ? 0.0 : hingedAlpha(s, hydro.momentAbout(body_.state0().centre, h), gravity);
+  const Vec2 a_c = hingedAcceleration(s.centre - h, s.angular_velocity, alpha);
+  const Vec2 F_r = restraints_.empty() ? Vec2(0, 0) : restraints_.load(s).force;
+  return bodies::hingeReaction(body_.mass(), a_c, hydro.force, gravity, F_r);
+}
+
 void EquationOfMotionBody::advance(const Load& hydro, const Vec2& gravity, double t0, double t1) {
   const RigidState s0 = body_.state0();
   RigidState& s = body_.state();
@@ -40,7 +58,6 @@ void EquationOfMotionBody::advance(const Load& hydro, const Vec2& gravity, doubl
   if (constraints_.hinged()) {
     // One coordinate, theta, about the fixed hinge.
     const Vec2 h = constraints_.hinge();
-    const double I_h = I + m * (s0.centre - h).squaredNorm();
     const double M_h = hydro.momentAbout(s0.centre, h);  // frozen with the fluid force
     auto stateAt = [&](double theta, double omega) {
       RigidState st;
@@ -51,11 +68,8 @@ void EquationOfMotionBody::advance(const Load& hydro, const Vec2& gravity, doubl
       return st;
     };
     const integrators::Rhs f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& yd) {
-      const RigidState st = stateAt(y[0], y[1]);
-      double M = M_h + cross(st.centre - h, m * gravity);  // eq 15 about the hinge, with gravity
-      if (!restraints_.empty()) M += restraints_.load(st).momentAbout(st.centre, h);
       yd[0] = y[1];
-      yd[1] = M / I_h;
+      yd[1] = hingedAlpha(stateAt(y[0], y[1]), M_h, gravity);
     };
     y_.resize(2);
     y_ << s0.angle, s0.angular_velocity;
@@ -94,19 +108,21 @@ void EquationOfMotionBody::endStep(BodyStepContext& ctx) {
   // move Boundary and Dummy particles).
   hydro_ = hullLoad(ctx.particles, ctx.gravity);
   advance(hydro_, ctx.gravity, ctx.time_new - ctx.dt, ctx.time_new);
+  if (constraints_.hinged()) reaction_ = hingeReactionAt(body_.state(), hydro_, ctx.gravity);
   body_.place(ctx.particles, ctx.dt);
 }
 
 std::vector<std::string> EquationOfMotionBody::seriesColumns() const {
-  return rigidSeriesColumns(!restraints_.empty());
+  return rigidSeriesColumns(restraints_, constraints_.hinged());
 }
 
 void EquationOfMotionBody::appendSeries(std::vector<double>& row) const {
-  appendRigidSeries(row, body_.state(), hydro_, restraints_);
+  appendRigidSeries(row, body_.state(), hydro_, restraints_,
+                    constraints_.hinged() ? std::optional<Vec2>(reaction_) : std::nullopt);
 }
 
 // State: the rigid body's (state, state0, filters), the last hydrodynamic
-// load and the integrator's counters (the only thing an integrator carries
+// load and hinge reaction, and the integrator's counters (the only thing an integrator carries
 // between advance calls, see OdeIntegrator::restoreStats). y_ is scratch,
 // loaded from state0 at every advance.
 namespace {
@@ -115,7 +131,7 @@ constexpr std::size_t kStatsSize = 5;
 
 void EquationOfMotionBody::saveState(std::vector<double>& out) const {
   body_.saveState(out);
-  out.insert(out.end(), {hydro_.force.x(), hydro_.force.y(), hydro_.moment});
+  out.insert(out.end(), {hydro_.force.x(), hydro_.force.y(), hydro_.moment, reaction_.x(), reaction_.y()});
   const auto& st = integrator_->stats();
   // Counters as doubles: exact below 2^53.
   out.insert(out.end(), {double(st.steps), double(st.rhs_evals), double(st.error_test_failures),
@@ -123,7 +139,7 @@ void EquationOfMotionBody::saveState(std::vector<double>& out) const {
 }
 
 void EquationOfMotionBody::restoreState(const std::vector<double>& in) {
-  const std::size_t n = RigidBody::kStateSize + 3 + kStatsSize;
+  const std::size_t n = RigidBody::kStateSize + 5 + kStatsSize;
   if (in.size() != n)
     throw std::runtime_error("body '" + name_ + "' (equation_of_motion): checkpoint state has " +
                              std::to_string(in.size()) + " values, expected " + std::to_string(n));
@@ -131,7 +147,8 @@ void EquationOfMotionBody::restoreState(const std::vector<double>& in) {
   body_.restoreState(in, at);
   hydro_.force = Vec2(in[at], in[at + 1]);
   hydro_.moment = in[at + 2];
-  at += 3;
+  reaction_ = Vec2(in[at + 3], in[at + 4]);
+  at += 5;
   integrators::IntegratorStats st;
   st.steps = static_cast<long>(in[at]);
   st.rhs_evals = static_cast<long>(in[at + 1]);

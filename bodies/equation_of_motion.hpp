@@ -19,7 +19,11 @@
 //     omega], with I_h = I + m |c - h|^2 and moments about h:
 //        I_h dOmega/dt = M_h + ((c - h) x m g).k + M_r,h,
 //     M_h = M + ((c - h) x F).k frozen at the start-of-step geometry;
-//  3. places the particles rigidly at the new state (and writes the step's
+//  3. for a hinged body, finds the force the hinge exerts (constraints.hpp,
+//     hingeReaction) at the new state from Newton's law for the centre,
+//        R = m a_c - F - m g - F_r,  a_c = alpha k x (c - h) - omega^2 (c - h),
+//     alpha the right-hand side of step 2 at the new state (F frozen);
+//  4. places the particles rigidly at the new state (and writes the step's
 //     rigid acceleration to Particles::acc: the core extrapolates pressure
 //     onto dummies with dP/dn = rho (g - a).n).
 // The integrator is any OdeIntegrator (integrators/registry.hpp), picked in
@@ -63,6 +67,12 @@ class EquationOfMotionBody final : public FloatingBody {
   const MotionConstraints& constraints() const { return constraints_; }
   /// Hydrodynamic load of the last step (moment about the centre).
   const Load& hydrodynamicLoad() const { return hydro_; }
+  /// Force the hinge exerts on the body at the end of the last step [N/m]
+  /// (zero without a hinge).
+  const Vec2& hingeReaction() const { return reaction_; }
+  /// Step 3 of the header: the hinge reaction at state s with the
+  /// hydrodynamic load `hydro` (moment about the centre of state0).
+  Vec2 hingeReactionAt(const RigidState& s, const Load& hydro, const Vec2& gravity) const;
   const integrators::OdeIntegrator& integrator() const { return *integrator_; }
   /// "SCHEME: steps=... rhs_evals=..." for the run report.
   std::string integratorSummary() const;
@@ -76,7 +86,12 @@ class EquationOfMotionBody final : public FloatingBody {
   std::vector<HullFace> faces_;
   HullPressureSettings hull_;
   Load hydro_;
+  Vec2 reaction_{0, 0};
   Eigen::VectorXd y_;
+
+  /// Angular acceleration of a hinged body at state st (eq 15 about the
+  /// hinge), the fluid moment about the hinge M_h frozen.
+  double hingedAlpha(const RigidState& st, double M_h, const Vec2& gravity) const;
 };
 
 }  // namespace mps2d::bodies

@@ -45,11 +45,13 @@ void PassiveSolidBody::endStep(BodyStepContext& ctx) {
   constraints_.projectVelocity(fit.centre, T, omega);
 
   // 3. Restraint impulse over the step.
+  Vec2 restraint_force(0, 0);
   if (!restraints_.empty()) {
     RigidState s = s0;
     s.velocity = T;
     s.angular_velocity = omega;
     const Load r = restraints_.load(s);
+    restraint_force = r.force;
     if (constraints_.hinged()) {
       const Vec2& h = constraints_.hinge();
       const double I_h = I + m * (s0.centre - h).squaredNorm();  // parallel axes
@@ -69,31 +71,39 @@ void PassiveSolidBody::endStep(BodyStepContext& ctx) {
   s1.angular_velocity = omega;
   constraints_.enforce(s1, s0);
   body_.place(ctx.particles, ctx.dt);
+  // The hinge's share of the step's momentum change (header).
+  if (constraints_.hinged())
+    reaction_ = bodies::hingeReaction(m, Vec2((s1.velocity - s0.velocity) / dt), hydro_.force, ctx.gravity,
+                                      restraint_force);
 }
 
-std::vector<std::string> PassiveSolidBody::seriesColumns() const { return rigidSeriesColumns(!restraints_.empty()); }
+std::vector<std::string> PassiveSolidBody::seriesColumns() const {
+  return rigidSeriesColumns(restraints_, constraints_.hinged());
+}
 
 void PassiveSolidBody::appendSeries(std::vector<double>& row) const {
-  appendRigidSeries(row, body_.state(), hydro_, restraints_);
+  appendRigidSeries(row, body_.state(), hydro_, restraints_,
+                    constraints_.hinged() ? std::optional<Vec2>(reaction_) : std::nullopt);
 }
 
-// State: the rigid body's (state, state0, filters) and the last hydrodynamic
-// load (the series reports it). Constraints and restraints hold only what
+// State: the rigid body's (state, state0, filters), the last hydrodynamic
+// load and hinge reaction (the series reports them). Constraints and restraints hold only what
 // the scene gives.
 void PassiveSolidBody::saveState(std::vector<double>& out) const {
   body_.saveState(out);
-  out.insert(out.end(), {hydro_.force.x(), hydro_.force.y(), hydro_.moment});
+  out.insert(out.end(), {hydro_.force.x(), hydro_.force.y(), hydro_.moment, reaction_.x(), reaction_.y()});
 }
 
 void PassiveSolidBody::restoreState(const std::vector<double>& in) {
-  if (in.size() != RigidBody::kStateSize + 3)
+  if (in.size() != RigidBody::kStateSize + 5)
     throw std::runtime_error("body '" + name_ + "' (passive_solid): checkpoint state has " +
                              std::to_string(in.size()) + " values, expected " +
-                             std::to_string(RigidBody::kStateSize + 3));
+                             std::to_string(RigidBody::kStateSize + 5));
   std::size_t at = 0;
   body_.restoreState(in, at);
   hydro_.force = Vec2(in[at], in[at + 1]);
   hydro_.moment = in[at + 2];
+  reaction_ = Vec2(in[at + 3], in[at + 4]);
 }
 
 }  // namespace mps2d::bodies

@@ -25,6 +25,11 @@
 // The hydrodynamic load for the series is the momentum change of the
 // particle set before steps 2-3, without gravity:
 //   F = m (T^{n+1} - T^n)/dt - m g,  M = I (omega^{n+1} - omega^n)/dt.
+// A hinged body's hinge reaction (constraints.hpp, hingeReaction) is the
+// rest of the step's momentum change: with a_c = (v^{n+1} - v^n)/dt the
+// centre's acceleration over the step and F_r the restraint force of step 3,
+//   R = m a_c - F - m g - F_r = m (v^{n+1} - T_fit)/dt - F_r,
+// the impulse per step the projection onto rotation about the hinge applied.
 #include <string>
 
 #include "bodies/constraints.hpp"
@@ -53,6 +58,9 @@ class PassiveSolidBody final : public FloatingBody {
   const MotionConstraints& constraints() const { return constraints_; }
   /// Hydrodynamic load of the last step (moment about the centre).
   const Load& hydrodynamicLoad() const { return hydro_; }
+  /// Force the hinge exerted on the body over the last step [N/m] (zero
+  /// without a hinge).
+  const Vec2& hingeReaction() const { return reaction_; }
 
  private:
   std::string name_;
@@ -60,6 +68,7 @@ class PassiveSolidBody final : public FloatingBody {
   MotionConstraints constraints_;
   Restraints restraints_;
   Load hydro_;
+  Vec2 reaction_{0, 0};
 };
 
 }  // namespace mps2d::bodies

@@ -31,6 +31,10 @@ class Restraint {
  public:
   virtual ~Restraint() = default;
   virtual Load load(const RigidState& s) const = 0;
+  /// Time-series columns of this restraint beyond the summed load (a
+  /// mooring line's tension), and their values at state s.
+  virtual std::vector<std::string> seriesColumns() const { return {}; }
+  virtual void appendSeries(const RigidState& /*s*/, std::vector<double>& /*row*/) const {}
 };
 
 /// A linear spring (mooring line) from a fixed anchor to an attachment point
@@ -50,6 +54,30 @@ class LinearSpring final : public Restraint {
 
  private:
   SpringSpec s_;
+};
+
+/// A tension-only mooring line (a rope or chain held taut, not a bar) from a
+/// fixed anchor to an attachment point fixed in the body. Taut, L > L0, it
+/// pulls the attachment towards the anchor with the tension
+/// T = k (L - L0): F = -T e, e = (b - a)/L, as LinearSpring. Slack, L <= L0,
+/// it carries nothing: F = 0 and M = 0 exactly (a line cannot push).
+/// The seed's conclusion speaks of "moored lines"; this is their simplest
+/// elastic model (massless, no drag, straight between anchor and body).
+class TensionLine final : public Restraint {
+ public:
+  /// `column` names the line's tension column (e.g. "mooring1_T").
+  TensionLine(const SpringSpec& s, std::string column) : s_(s), column_(std::move(column)) {}
+  Load load(const RigidState& s) const override;
+  /// T = k max(0, L - L0) [N/m per m of depth].
+  double tension(const RigidState& s) const;
+  /// Current length |b - a| [m].
+  double length(const RigidState& s) const;
+  std::vector<std::string> seriesColumns() const override { return {column_}; }
+  void appendSeries(const RigidState& s, std::vector<double>& row) const override { row.push_back(tension(s)); }
+
+ private:
+  SpringSpec s_;
+  std::string column_;
 };
 
 /// F = -c v_centre.
@@ -78,6 +106,9 @@ class Restraints {
   void add(std::unique_ptr<Restraint> r) { list_.push_back(std::move(r)); }
   bool empty() const { return list_.empty(); }
   Load load(const RigidState& s) const;
+  /// Every restraint's own columns, in the order they were added.
+  std::vector<std::string> seriesColumns() const;
+  void appendSeries(const RigidState& s, std::vector<double>& row) const;
 
  private:
   std::vector<std::unique_ptr<Restraint>> list_;
@@ -88,5 +119,9 @@ class Restraints {
 /// no spring. A malformed entry, k < 0 or L0 < 0 throws InputError naming
 /// the file, key and value.
 std::vector<SpringSpec> parseSprings(const std::string& text, const OptionSource& src, const std::string& key);
+
+/// Parses the `moorings` key: the same "ax ay bx by k L0; ..." as springs
+/// (errors say "mooring line N"), for TensionLine.
+std::vector<SpringSpec> parseMoorings(const std::string& text, const OptionSource& src, const std::string& key);
 
 }  // namespace mps2d::bodies

@@ -602,6 +602,184 @@ TEST_P(EveryModel, LocksZeroTheirComponent) {
   EXPECT_GT(s.centre.x(), 0.36);  // pulled towards the anchor at x = 0.6
 }
 
+// ------------------------------------------ mooring lines and hinge reaction
+
+// A tension-only line: taut, the same load as the linear spring
+// -k (L - L0) e with its moment about the centre; slack, exactly nothing.
+TEST(Restraints, TensionLineTautSlackAndMoment) {
+  const mb::SpringSpec spec{Vec2(1.0, -0.5), Vec2(0.15, -0.05), 200.0, 0.6};
+  const mb::TensionLine line(spec, "mooring1_T");
+  const mb::LinearSpring spring(spec);
+  mps2d::RigidState st;
+  st.centre = Vec2(0.2, 0.3);
+  st.angle = 0.3;
+  const Vec2 arm = mb::rotate(spec.attachment, st.angle);
+  const Vec2 d = st.centre + arm - spec.anchor;
+  ASSERT_GT(d.norm(), spec.rest_length);  // taut
+  const auto l = line.load(st);
+  const Vec2 expected = -spec.stiffness * (d.norm() - spec.rest_length) * d / d.norm();
+  EXPECT_NEAR((l.force - expected).norm(), 0.0, 1e-13);
+  EXPECT_NEAR((l.force - spring.load(st).force).norm(), 0.0, 1e-13);
+  EXPECT_NEAR(l.moment, mb::cross(arm, l.force), 1e-13);
+  EXPECT_GT(l.force.dot(spec.anchor - (st.centre + arm)), 0.0);  // pulls the attachment towards the anchor
+  EXPECT_NEAR(line.tension(st), spec.stiffness * (d.norm() - spec.rest_length), 1e-13);
+  EXPECT_NEAR(line.tension(st), l.force.norm(), 1e-12);
+  // About another point p the moment is M + (c - p) x F.
+  const Vec2 p(0.0, -1.0);
+  EXPECT_NEAR(l.momentAbout(st.centre, p), mb::cross(st.centre + arm - p, l.force), 1e-12);
+  // Slack: the attachment moved within L0 of the anchor.
+  mps2d::RigidState near = st;
+  near.centre = spec.anchor - arm + 0.5 * spec.rest_length * Vec2(0.6, 0.8);
+  const auto s = line.load(near);
+  EXPECT_EQ(s.force.x(), 0.0);
+  EXPECT_EQ(s.force.y(), 0.0);
+  EXPECT_EQ(s.moment, 0.0);
+  EXPECT_EQ(line.tension(near), 0.0);
+  EXPECT_LT(spring.load(near).force.dot(spec.anchor - (near.centre + arm)), 0.0);  // the spring would push
+  // Exactly at the rest length: slack.
+  mps2d::RigidState at = st;
+  at.centre = spec.anchor - arm + spec.rest_length * Vec2(0.0, 1.0);
+  EXPECT_EQ(line.tension(at), 0.0);
+  EXPECT_EQ(line.seriesColumns(), std::vector<std::string>{"mooring1_T"});
+}
+
+// A body that drops onto a tension-only line hanging from an anchor above
+// it, no fluid, no damping. While the line is slack the body falls freely
+// (exactly as without the line); the line catches it at its maximum stretch
+// delta, m g (h0 + delta) = k delta^2 / 2, and throws it back up to where it
+// started (energy conserved), the tension column zero while slack.
+// m = 15 kg/m, k = 15000 N/m/m, h0 = 0.02 m: delta = 0.0319 m,
+// omega = 31.6 rad/s, dt = 1e-4 s: omega dt = 3e-3, so symplectic Euler
+// (the passive solid's restraint impulse, the default scheme) keeps the
+// energy to ~omega dt / 2 of the swing: bounds 1 % of delta and 1e-4 m on
+// the return height.
+TEST_P(EveryModel, MooringLineCatchesAFallingBodyAndGoesSlack) {
+  const double m = 15.0, k = 15000.0, h0 = 0.02, L0 = 0.2, dt = 1e-4;
+  // Anchor at (0.35, 0.35 + 0.05 + L0 - h0): the line's attachment is the top centre (0, 0.05), slack by h0.
+  const double ay = 0.35 + 0.05 + L0 - h0;
+  std::ostringstream line;
+  line << "moorings = 0.35 " << ay << " 0 0.05 " << k << " " << L0 << "\n";
+  const std::string base = "[body.b]\nmodel = " + GetParam() + "\nx = 0.35\ny = 0.35\nwidth = 0.3\nheight = 0.1\n"
+                           "density = 500\n";
+  auto b = build(base + line.str());
+  auto free = build(base);
+  const auto cols = b->body->seriesColumns();
+  ASSERT_EQ(cols.back(), "mooring1_T");
+  const Vec2 g(0, -kG);
+  double lowest = 1e9, highest_after = -1e9, worst_free = 0, worst_slack_T = 0;
+  bool caught = false;
+  for (int n = 0; n < 4000; ++n) {
+    stepBody(*b, g, n * dt, dt);
+    stepBody(*free, g, n * dt, dt);
+    const auto& s = b->body->state();
+    const double L = ay - (s.centre.y() + 0.05);
+    std::vector<double> row;
+    b->body->appendSeries(row);
+    const double T = row.back();
+    if (L <= L0) {
+      worst_slack_T = std::max(worst_slack_T, std::abs(T));
+      if (!caught) worst_free = std::max(worst_free, std::abs(s.centre.y() - free->body->state().centre.y()));
+      if (caught) highest_after = std::max(highest_after, s.centre.y());
+    } else {
+      caught = true;
+      EXPECT_NEAR(T, k * (L - L0), 1e-9 * k);
+    }
+    lowest = std::min(lowest, s.centre.y());
+    EXPECT_NEAR(s.centre.x(), 0.35, 1e-12);
+  }
+  const double mg = m * kG, delta = (mg + std::sqrt(mg * mg + 2.0 * k * mg * h0)) / k;
+  const double stretch = (ay - 0.05 - L0) - lowest;
+  report(GetParam() + " mooring max stretch / analytic", stretch / delta);
+  report(GetParam() + " mooring return height - start [m]", highest_after - 0.35);
+  EXPECT_EQ(worst_free, 0.0);  // a slack line changes nothing
+  EXPECT_EQ(worst_slack_T, 0.0);
+  EXPECT_NEAR(stretch, delta, 0.01 * delta);
+  EXPECT_NEAR(highest_after, 0.35, 1e-4);
+}
+
+// The hinge carries the weight of a body at rest in no fluid: R = -m g,
+// hinge below the centre (inverted, on the arm) or above it (hanging).
+TEST_P(EveryModel, HingeReactionAtRestIsMinusWeight) {
+  for (const char* hinge : {"hinge_x = 0.35\nhinge_y = 0.10\n", "hinge_x = 0.35\nhinge_y = 0.60\n"}) {
+    auto b = build(barge(GetParam(), hinge));
+    const auto cols = b->body->seriesColumns();
+    ASSERT_EQ(cols.size(), 11u);
+    EXPECT_EQ(cols[9], "hinge_Fx");
+    EXPECT_EQ(cols[10], "hinge_Fy");
+    const double mg = 15.0 * kG;
+    for (int n = 0; n < 20; ++n) stepBody(*b, Vec2(0, -kG), n * 1e-3, 1e-3);
+    std::vector<double> row;
+    b->body->appendSeries(row);
+    report(GetParam() + " hinge at rest: R_y / (m g)", row[10] / mg);
+    EXPECT_NEAR(row[9], 0.0, 1e-9 * mg);
+    EXPECT_NEAR(row[10], mg, 1e-9 * mg);
+    EXPECT_NEAR(b->body->state().angle, 0.0, 1e-12);
+  }
+}
+
+// A pendulum released from rest with its arm horizontal: hinge h = (0.15,
+// 0.30), centre 0.2 m to the right. At arm angle phi (from +x), with
+// r = L (cos phi, sin phi), I_h = I + m L^2:
+//   alpha = -m g L cos phi / I_h,  omega^2 = 2 m g L (sin phi0 - sin phi) / I_h,
+//   R = m (alpha k x r - omega^2 r) - m g.
+// At the release R = (0, m g I / I_h). The equation of motion gives R at
+// the end of the step from its own state; the passive solid the step's
+// mean, m (v^{n+1} - v^n)/dt, compared at the mid-step angle. With the
+// first-order schemes (symplectic Euler, the passive solid's projection)
+// omega^2 is off by about omega dt / 2 = 0.4 % at omega = 8 rad/s, dt = 1e-3 s,
+// i.e. 0.8 N of a 190 N centripetal term (0.005 m g): bound 1e-2 m g. With
+// RK4 the state is right to ~1e-10: bound 1e-6 m g.
+TEST_P(EveryModel, HingeReactionOfAPendulum) {
+  const bool passive = GetParam() == "passive_solid";
+  const Vec2 g(0, -kG), h(0.15, 0.30);
+  const double dt = 1e-3, m = 15.0, L = 0.2;
+  const double I = passive ? m * (0.1 - 2 * kL0 * kL0) / 12.0 : m * 0.1 / 12.0, I_h = I + m * L * L;
+  auto exact = [&](double phi) {
+    const Vec2 r = L * Vec2(std::cos(phi), std::sin(phi));
+    const double alpha = -m * kG * L * std::cos(phi) / I_h, w2 = 2 * m * kG * L * (0.0 - std::sin(phi)) / I_h;
+    return Vec2(m * (mb::rotationVelocity(alpha, r) - w2 * r) - m * g);
+  };
+  auto swing = [&](const std::string& extra, const std::string& label, double bound) {
+    auto b = build(barge(GetParam(), "hinge_x = 0.15\nhinge_y = 0.30\n" + extra));
+    double worst = 0, phi_end = 0;
+    for (int n = 0; n < 250; ++n) {
+      const Vec2 r0 = b->body->state().centre - h;
+      stepBody(*b, g, n * dt, dt);
+      const Vec2 r1 = b->body->state().centre - h;
+      const double phi1 = std::atan2(r1.y(), r1.x()), phi0 = std::atan2(r0.y(), r0.x());
+      std::vector<double> row;
+      b->body->appendSeries(row);
+      const Vec2 R(row[9], row[10]);  // the series columns hinge_Fx, hinge_Fy
+      if (n == 0) report(label + " pendulum: R_y at release / (m g I/I_h)", R.y() / (m * kG * I / I_h));
+      worst = std::max(worst, (R - exact(passive ? 0.5 * (phi0 + phi1) : phi1)).norm());
+      phi_end = phi1;
+    }
+    report(label + " pendulum: worst |R - exact| / (m g)", worst / (m * kG));
+    EXPECT_LT(phi_end, -1.0) << label;  // it swung well down (more than 57 degrees in 0.25 s)
+    EXPECT_LT(worst, bound * m * kG) << label;
+  };
+  swing("", GetParam(), 1e-2);
+  if (!passive) swing("integrator.scheme = rk4\n", "equation_of_motion rk4", 1e-6);
+}
+
+// `hold` picks which declared holds act; the columns follow.
+TEST_P(EveryModel, HoldPicksHingeOrMoorings) {
+  const std::string both =
+      "hinge_x = 0.35\nhinge_y = 0.0\nmoorings = 0.1 0.0 -0.15 -0.05 1000 0.2; 0.6 0.0 0.15 -0.05 1000 0.2\n";
+  auto cols = [&](const std::string& hold) { return build(barge(GetParam(), both + hold))->body->seriesColumns(); };
+  const std::vector<std::string> rigid{"x", "y", "theta", "vx", "vy", "omega", "Fx", "Fy", "Mz"};
+  auto with = [&](std::vector<std::string> extra) {
+    auto c = rigid;
+    c.insert(c.end(), extra.begin(), extra.end());
+    return c;
+  };
+  EXPECT_EQ(cols(""), with({"Rx", "Ry", "Rz", "hinge_Fx", "hinge_Fy", "mooring1_T", "mooring2_T"}));
+  EXPECT_EQ(cols("hold = declared\n"), cols(""));
+  EXPECT_EQ(cols("hold = hinge\n"), with({"hinge_Fx", "hinge_Fy"}));
+  EXPECT_EQ(cols("hold = moorings\n"), with({"Rx", "Ry", "Rz", "mooring1_T", "mooring2_T"}));
+  EXPECT_EQ(cols("hold = free\n"), rigid);
+}
+
 // --------------------------------------------------------------- registry
 
 TEST(Registry, ModelNames) {
@@ -657,6 +835,18 @@ TEST(Registry, BadValuesNameKeyAndValue) {
   expectBadValue(body("passive_solid", "0.3", "0.1", "500", "lock_rotation = true\nomega = 2\n"), "body.b.omega",
                  "2");
   expectBadValue(body("passive_solid", "0.3", "0.1", "500", "linear_damping = -1\n"), "body.b.linear_damping", "-1");
+  expectBadValue(body("passive_solid", "0.3", "0.1", "500", "moorings = 0 0 0 0 100\n"), "body.b.moorings",
+                 "0 0 0 0 100");
+  expectBadValue(body("passive_solid", "0.3", "0.1", "500", "moorings = 0 0 0 0 -5 0.1\n"), "body.b.moorings",
+                 "0 0 0 0 -5 0.1");
+  expectBadValue(body("passive_solid", "0.3", "0.1", "500", "moorings = 0 0 0 0 5 0.1; x 0 0 0 5 0.1\n"),
+                 "body.b.moorings", "0 0 0 0 5 0.1; x 0 0 0 5 0.1");
+  expectBadValue(body("passive_solid", "0.3", "0.1", "500", "moorings = 0 0 0 0 5 -0.1\n"), "body.b.moorings",
+                 "0 0 0 0 5 -0.1");
+  expectBadValue(body("passive_solid", "0.3", "0.1", "500", "hold = tied\n"), "body.b.hold", "tied");
+  expectBadValue(body("passive_solid", "0.3", "0.1", "500", "hold = hinge\n"), "body.b.hold", "hinge");
+  expectBadValue(body("passive_solid", "0.3", "0.1", "500", "hold = moorings\nhinge_x = 0.35\nhinge_y = 0\n"),
+                 "body.b.hold", "moorings");
   expectBadValue(body("equation_of_motion", "0.01", "0.1", "500", ""), "body.b.width", "0.01");
   expectBadValue(body("equation_of_motion", "0.3", "0.1", "500", "integrator.scheme = euler\n"),
                  "body.b.integrator.scheme", "euler");
