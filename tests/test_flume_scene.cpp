@@ -4,11 +4,17 @@
 // probe.NAME series columns.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "app/runner.hpp"
 #include "app/scene.hpp"
+#include "bodies/equation_of_motion.hpp"
+#include "bodies/passive_solid.hpp"
+#include "bodies/rigid_math.hpp"
 #include "core/damping_zone.hpp"
 #include "core/piston_wavemaker.hpp"
 #include "core/wave_theory.hpp"
@@ -137,4 +143,64 @@ TEST(FlumeScene, ShippedFlumeSceneBuilds) {
   EXPECT_EQ(b.gauges[1].x(), 5.0);
   EXPECT_EQ(b.gauges[2].x(), 6.0);
   EXPECT_NEAR(b.gauges[1].datum(), 0.82, 0.02 * d.sim.l0);
+}
+
+// data/flume_breakwater.ini is data/flume.ini plus [body.breakwater]: every
+// other resolved key is the same (so the no-body and with-body runs of
+// Table 1 differ only by the body), and the body is declared the way every
+// body scene declares one.
+TEST(FlumeScene, BreakwaterSceneIsTheFlumePlusTheBody) {
+  const std::string dir = std::string(MPS2D_SOURCE_DIR) + "/data/";
+  auto lines = [](const SceneDescription& d) {
+    std::istringstream in(d.resolvedOptions());
+    std::vector<std::string> out;
+    for (std::string l; std::getline(in, l);)
+      if (l.rfind("body.", 0) != 0 && l.rfind("output.stem", 0) != 0) out.push_back(l);
+    return out;
+  };
+  const auto flume = readScene(dir + "flume.ini"), bw = readScene(dir + "flume_breakwater.ini");
+  EXPECT_EQ(lines(bw), lines(flume));
+  ASSERT_EQ(bw.bodies, std::vector<std::string>{"breakwater"});
+  EXPECT_TRUE(flume.bodies.empty());
+}
+
+// The shipped breakwater builds with both models and both holds; the
+// hinge is on the bed under the centre; the mooring lines start taut at the
+// design pretension (excess buoyancy rho g B (0.16 - 0.12) shared by two
+// lines at 45 degrees, 133.19 N/m each; the file gives L0 to 1e-5 m, i.e.
+// 0.15 N/m); the series columns follow the hold.
+TEST(FlumeScene, ShippedBreakwaterBuildsForBothModelsAndHolds) {
+  const std::string file = std::string(MPS2D_SOURCE_DIR) + "/data/flume_breakwater.ini";
+  const double T0 = 1000.0 * 9.81 * 0.48 * (0.16 - 0.12) / (2.0 * std::sin(bodies::kPi / 4));
+  for (const std::string model : {"passive_solid", "equation_of_motion"})
+    for (const std::string hold : {"hinge", "moorings"}) {
+      auto d = readScene(file, {"body.breakwater.model=" + model, "body.breakwater.hold=" + hold});
+      auto b = buildScene(d);
+      ASSERT_EQ(b.sim->bodies().size(), 1u);
+      const auto& body = *b.sim->bodies()[0];
+      EXPECT_EQ(body.model(), model);
+      EXPECT_EQ(b.sim->particles().count(Kind::Body), 24u * 12u);
+      EXPECT_NEAR(body.state().centre.x(), 5.0, 1e-12);
+      EXPECT_NEAR(body.state().centre.y(), 0.78, 1e-12);
+      const auto cols = body.seriesColumns();
+      std::vector<double> row;
+      body.appendSeries(row);
+      ASSERT_EQ(row.size(), cols.size());
+      auto has = [&](const std::string& c) { return std::find(cols.begin(), cols.end(), c) != cols.end(); };
+      EXPECT_EQ(has("hinge_Fx") && has("hinge_Fy"), hold == "hinge") << model << " " << hold;
+      EXPECT_EQ(has("mooring1_T") && has("mooring2_T"), hold == "moorings") << model << " " << hold;
+      const auto* ps = dynamic_cast<const bodies::PassiveSolidBody*>(&body);
+      const auto* eom = dynamic_cast<const bodies::EquationOfMotionBody*>(&body);
+      const auto& con = ps ? ps->constraints() : eom->constraints();
+      EXPECT_EQ(con.hinged(), hold == "hinge");
+      if (con.hinged()) {
+        EXPECT_EQ(con.hinge(), Vec2(5.0, 0.0));
+      }
+      if (hold == "moorings") {
+        for (std::size_t i = cols.size() - 2; i < cols.size(); ++i) EXPECT_NEAR(row[i], T0, 0.2) << cols[i];
+      }
+    }
+  // `mps2d options` documents the new keys.
+  const std::string opts = describeAllOptions();
+  for (const char* k : {"body.NAME.moorings", "body.NAME.hold"}) EXPECT_NE(opts.find(k), std::string::npos) << k;
 }
