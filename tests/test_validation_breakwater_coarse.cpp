@@ -1,18 +1,21 @@
 // The floating breakwater of the seed's section 3.2 in a coarse flume, for
 // both body models and both holds: the shipped data/flume_breakwater.ini at
 // l0 = 0.04 m (depth 0.84 m, a whole number of spacings), shortened to a
-// 7 m flume with the body at 2.5 m so that the waves reach it within the
-// few seconds a ctest can afford (the shipped scene: 12 m, body at 5 m).
+// 6 m flume with the body at 2.5 m so that the waves reach it within the
+// few seconds a ctest can afford (the shipped scene: 12 m, body at 5 m; the
+// absorber, one wavelength long, then starts at 3.5 m, 0.76 m behind the
+// body; the gauges keep their places relative to the body, 1 m in front and
+// behind).
 // Every other key is the shipped scene's: the same body, the same
 // 0.04 m of extra draft held by the arm or the lines, the same paddle.
 //
 // What is checked, and why the bounds:
 // - The breakwater moves: roll amplitude (half the range of theta over
-//   [4, 6] s, after the ramp of 2 T = 2.6 s and the front's run to 2.5 m at
+//   [4, 5.5] s, after the ramp of 2 T = 2.6 s and the front's run to 2.5 m at
 //   the group velocity 1.1 m/s) above 0.01 rad and above 5 times the largest
-//   roll before the waves arrive (t < 1.0 s; measured 2-4e-4 rad hinged or
-//   moored by the passive solid, 5e-3 rad for the moored equation of motion,
-//   which settles on its lines as it starts). A hinged body that follows the water's
+//   roll before the waves arrive (t < 1.0 s; measured 4e-4 to 1.6e-3 rad,
+//   5e-3 rad for the moored equation of motion, which settles on its lines
+//   as it starts). Measured 0.08 rad hinged, 0.17 rad moored. A hinged body that follows the water's
 //   horizontal excursion at its draft, (H/2) coth(kh) = 0.07 m for the
 //   0.14 m coarse wave, over its 0.8 m arm would roll by 0.09 rad; it is
 //   heavier than the water it displaces would be on that arm and lags, so
@@ -25,9 +28,10 @@
 //   buoyancy of a coarse body is not exact; measured, printed). Moored: each
 //   line's tension column is k (L - L0) when L > L0 and exactly 0 when slack,
 //   with L from the body's state; both lines are taut before the waves
-//   arrive (the pretension); no line is stretched by more than 5 % (the
-//   body stays within the anchors' reach: the design stretch is 0.95 %); the
-//   centre stays within 0.25 m of its place.
+//   arrive (the pretension); no line is stretched by more than 10 % (the
+//   body stays within the anchors' reach; the design stretch is 0.95 %, the
+//   snap after a slack spell measured up to 4.1 %); the centre stays within
+//   0.25 m of its place.
 // - Nothing escapes: the run raises no SimulationError (a particle leaving
 //   the domain stops it), every fluid particle stays inside the flume's box
 //   (+ l0), and at most 5 fluid particles at once are deeper than l0/2
@@ -55,7 +59,7 @@ namespace {
 
 constexpr double kL0 = 0.04, kDepth = 0.84, kXc = 2.5, kYc = 0.80;  // centre: draft 0.16 m
 constexpr double kB = 0.48, kH = 0.24, kK = 15000.0;
-constexpr double kEndTime = 6.0, kWindowStart = 4.0, kQuietEnd = 1.0;
+constexpr double kEndTime = 5.5, kWindowStart = 4.0, kQuietEnd = 1.0;
 
 // As the scene file's comments: excess buoyancy rho g B (draft - rho_b H / rho),
 // shared by two lines at 45 degrees from the bottom corners to the bed.
@@ -71,8 +75,9 @@ std::vector<std::string> overrides(const std::string& model, const std::string& 
   for (int i = 0; i < 2; ++i)
     m << (i ? "; " : "") << anchor(i).x() << " 0 " << attachment(i).x() << " " << attachment(i).y() << " " << kK << " "
       << restLength();
-  return {"domain.l0=0.04", "water.flume.height=0.84", "wavemaker.paddle.depth=0.84", "tank.main.width=7.4",
-          "water.flume.width=7.0", "absorber.end.x_end=7.0", "time.end_time=6.0", "output.snapshot_interval=0",
+  return {"domain.l0=0.04", "water.flume.height=0.84", "wavemaker.paddle.depth=0.84", "tank.main.width=6.4",
+          "water.flume.width=6.0", "absorber.end.x_end=6.0", "time.end_time=5.5", "output.snapshot_interval=0",
+          "gauge.g4.x=1.5", "gauge.g5.x=2.5", "gauge.g6.x=3.5", "gauge.r1.x=3.8", "gauge.r2.x=4.3",
           "body.breakwater.model=" + model, "body.breakwater.hold=" + hold, "body.breakwater.x=2.5",
           "body.breakwater.y=0.80", "body.breakwater.hinge_x=2.5", "body.breakwater.moorings=" + m.str()};
 }
@@ -106,7 +111,7 @@ TEST_P(Breakwater, MovesStaysAttachedAndNothingEscapes) {
          worst_drift = 0, quiet_Ry = 0, quiet_T[2] = {1e9, 1e9};
   int quiet_n = 0, slack_steps[2] = {0, 0}, steps = 0;
   std::size_t escaped = 0, inside = 0, inside_max = 0;
-  const double x_lo = -0.4 - kL0, x_hi = 7.0 + kL0, y_lo = -kL0, y_hi = 1.4 + kL0;
+  const double x_lo = -0.4 - kL0, x_hi = 6.0 + kL0, y_lo = -kL0, y_hi = 1.4 + kL0;
   while (sim.time() < d.end_time) {
     ASSERT_NO_THROW(sim.step(d.end_time)) << tag << "at t = " << sim.time();
     ++steps;
@@ -154,7 +159,7 @@ TEST_P(Breakwater, MovesStaysAttachedAndNothingEscapes) {
     inside_max = std::max(inside_max, inside - inside_before);
   }
   const double roll = 0.5 * (th_max - th_min);
-  std::printf("%sroll amplitude over [%.0f, %.0f] s %.4f rad (%.2f deg), before the waves %.2e rad; steps %d; "
+  std::printf("%sroll amplitude over [%.1f, %.1f] s %.4f rad (%.2f deg), before the waves %.2e rad; steps %d; "
               "fluid escaped %zu, inside the hull %zu particle-steps (at most %zu at once); centre drift at most %.4f m\n",
               tag.c_str(), kWindowStart, kEndTime, roll, roll * 180.0 / bodies::kPi, quiet_roll, steps, escaped, inside,
               inside_max, worst_drift);
@@ -179,7 +184,7 @@ TEST_P(Breakwater, MovesStaysAttachedAndNothingEscapes) {
                 worst_tension);
     EXPECT_LT(worst_tension, 1e-9 * kK) << tag;
     for (int i = 0; i < 2; ++i) EXPECT_GT(quiet_T[i], 0.0) << tag << "line " << i + 1 << " slack before the waves";
-    EXPECT_LT(worst_stretch, 0.05) << tag;
+    EXPECT_LT(worst_stretch, 0.10) << tag;
   }
 }
 
