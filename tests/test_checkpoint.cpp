@@ -229,6 +229,13 @@ INSTANTIATE_TEST_SUITE_P(
               "body.barge.angular_damping=0.5"}},
         Case{"passive_solid_adaptive_dt",
              {"body.barge.model=passive_solid", "time.adaptive=true", "time.dt=2e-3", "time.courant=0.05"}},
+        // A hinge (its reaction is a series column carried in the state) and
+        // tension-only mooring lines.
+        Case{"passive_solid_hinged", {"body.barge.model=passive_solid", "body.barge.hinge_x=0.35",
+                                      "body.barge.hinge_y=0.0"}},
+        Case{"eom_hinged_tension_lines",
+             {"body.barge.model=equation_of_motion", "body.barge.hinge_x=0.35", "body.barge.hinge_y=0.0",
+              "body.barge.moorings=0.05 0.0 -0.15 -0.05 2000 0.28; 0.65 0.0 0.15 -0.05 2000 0.28"}},
         Case{"passive_solid_moored",
              {"body.barge.model=passive_solid", "body.barge.springs=0.05 0.0 -0.15 -0.05 200 0.2",
               "body.barge.linear_damping=5"}},
