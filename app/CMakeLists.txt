@@ -1,6 +1,6 @@
 # Scene files and the run loop (they name concrete components, so they live
 # here and not in core/), and the mps2d command line.
-add_library(mps2d_app scene.cpp flume_scene.cpp runner.cpp run_checkpoint.cpp)
+add_library(mps2d_app scene.cpp flume_scene.cpp runner.cpp run_checkpoint.cpp wait_policy.cpp)
 target_link_libraries(mps2d_app PUBLIC mps2d_core mps2d_integrators mps2d_bodies PRIVATE mps2d_warnings)
 
 # mps2d_all: everything a program or test links against.

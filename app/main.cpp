@@ -21,6 +21,7 @@
 #include "app/runner.hpp"
 #include "app/scene.hpp"
 #include "mps2d/version.hpp"
+#include "wait_policy.hpp"
 
 namespace {
 
@@ -217,6 +218,7 @@ const Command kCommands[] = {{"run", runCommand}, {"options", optionsCommand}};
 }  // namespace
 
 int main(int argc, char** argv) {
+  mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
   if (argc < 2) {
     std::cerr << kUsage;
     return 2;

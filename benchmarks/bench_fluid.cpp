@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "app/scene.hpp"
+#include "app/wait_policy.hpp"
 
 namespace {
 
@@ -335,6 +336,7 @@ double peakRssMiB() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
   namespace po = boost::program_options;
   std::vector<std::string> scenes, sets, solvers;
   std::vector<double> spacings;

@@ -19,6 +19,7 @@
 #include "app/runner.hpp"
 #include "app/scene.hpp"
 #include "benchmarks/roll_analysis.hpp"
+#include "app/wait_policy.hpp"
 
 namespace po = boost::program_options;
 using namespace mps2d;
@@ -138,6 +139,7 @@ void sweep(const std::string& scene, double duration, const std::string& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
   std::string scene = std::string(MPS2D_SOURCE_DIR) + "/data/oscillating_tank.ini", out = "results/compare";
   double duration = 10.0, sweep_duration = 4.0;
   int threads = 0;
