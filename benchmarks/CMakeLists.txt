@@ -12,3 +12,17 @@ target_link_libraries(mps2d_analysis PRIVATE mps2d_warnings)
 add_executable(compare_bodies compare_bodies.cpp)
 target_link_libraries(compare_bodies PRIVATE mps2d_all mps2d_analysis mps2d_warnings)
 target_compile_definitions(compare_bodies PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Table 1 sweep of the flume (seed section 3.2): benchmarks/flume_sweep.cpp.
+add_executable(flume_sweep flume_sweep.cpp)
+target_link_libraries(flume_sweep PRIVATE mps2d_all mps2d_analysis mps2d_warnings)
+target_compile_definitions(flume_sweep PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Its split-run-collect path on a coarse sweep, with GNU parallel (skipped,
+# exit 77, when `parallel` is not installed) and with --jobs 2; about 30 s.
+if(NOT MPS2D_FUZZ)
+  add_test(NAME flume_sweep_split_run_collect
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_flume_sweep.sh $<TARGET_FILE:flume_sweep>
+                   ${CMAKE_CURRENT_BINARY_DIR}/flume_sweep_test)
+  set_tests_properties(flume_sweep_split_run_collect PROPERTIES LABELS validation SKIP_RETURN_CODE 77 TIMEOUT 600
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()

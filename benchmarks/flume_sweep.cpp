@@ -1,0 +1,664 @@
+// The Table 1 sweep of the seed's section 3.2: 3 wave periods x 2 tides x
+// {no body (data/flume.ini), passive solid, equations of motion
+// (data/flume_breakwater.ini, body.breakwater.model)} = 18 cases, each a
+// scene run with --set overrides, analysed with benchmarks/wave_analysis
+// (heights at the gauges, wavelength from the phase between two gauges,
+// the absorber's reflection, the transmissivity of eq 25), merged into one
+// table (CSV + markdown); benchmarks/plot_flume_sweep.py draws Fig. 13.
+//
+// A case is an index, so an existing engine runs them: --list prints them,
+// --case K runs one into OUT/case_K/, --collect OUT merges. --jobs N runs
+// them N at a time as child processes of this program (each with --case),
+// then collects. benchmarks/flume_sweep.slurm is the Slurm array version;
+// GNU parallel: `flume_sweep --list | cut -f1 | parallel flume_sweep --case {} --out OUT`.
+//
+// What moves with the tide (depth 0.82 m low, 1.02 m high): the water
+// (water.flume.height), the wavemaker's depth for its Biesel stroke
+// (wavemaker.paddle.depth), the breakwater's centre (body.breakwater.y: same
+// draft) and the mooring lines (their anchors slide out along the bed so each
+// line keeps its angle, and its rest length grows so it keeps its stretch,
+// i.e. its pretension: the excess buoyancy is the same at the same draft).
+// The hinge stays on the bed (hinge_y of the scene), so the arm lengthens by
+// the tide. The gauges and the absorber's end stay where they are; the
+// absorber's default length follows the wave (one wavelength).
+//
+// The depth is laid on the lattice: with l0 = 0.04 m, 0.82 m is not a whole
+// number of spacings and is run at the nearest multiple (0.84 m); the table
+// gives both depths and the target wavelength at the depth run.
+//
+// Analysis window, one per wave (the same for its three cases, so eq 25
+// compares like with like): from t_a = ramp + x_far / cg, when the end of
+// the paddle's start ramp has reached the farthest gauge x_far travelling at
+// the group velocity cg (linear theory at the depth run), to t_b =
+// ramp / 2 + (2 x_end - x_far) / cg, when the middle of the ramp (half the
+// amplitude) could be back at that gauge after a reflection from the flume's
+// end wall x_end, or the end of the run if earlier. The absorber's
+// reflection is measured after that, over [ramp + (2 x_end - x_far) / cg,
+// end of run], by Mansard & Funke (1980) on the gauges g6, r1, r2 (0.3 and
+// 0.8 m apart); the body's own reflection would need a gauge pair in front of
+// it (there is only g4) and is not given.
+#include <fcntl.h>
+#include <omp.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/runner.hpp"
+#include "app/scene.hpp"
+#include "benchmarks/roll_analysis.hpp"
+#include "benchmarks/wave_analysis.hpp"
+#include "bodies/restraints.hpp"
+#include "core/wave_theory.hpp"
+
+extern char** environ;
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+using namespace mps2d;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Seed Table 1 (model scale, Froude 1:10 of the prototype periods).
+struct Wave {
+  const char* tide;
+  double depth, period, prototype;
+};
+constexpr Wave kWaves[6] = {{"low", 0.82, 1.285, 4.0},  {"low", 0.82, 1.479, 4.5},  {"low", 0.82, 1.698, 5.0},
+                            {"high", 1.02, 1.272, 4.0}, {"high", 1.02, 1.446, 4.5}, {"high", 1.02, 1.638, 5.0}};
+const char* const kBodies[3] = {"none", "passive_solid", "equation_of_motion"};
+constexpr int kCases = 18;
+
+struct Case {
+  int index = 0;
+  Wave wave{};
+  std::string body;
+  int waveIndex() const { return index / 3; }
+};
+
+Case caseOf(int k) {
+  if (k < 0 || k >= kCases)
+    throw InputError("<command line>: --case " + std::to_string(k) + ": no such case (0 .. " +
+                     std::to_string(kCases - 1) + "; see --list)");
+  return {k, kWaves[k / 3], kBodies[k % 3]};
+}
+
+struct Options {
+  std::string out = "results/flume_sweep";
+  std::string scene_none = std::string(MPS2D_SOURCE_DIR) + "/data/flume.ini";
+  std::string scene_body = std::string(MPS2D_SOURCE_DIR) + "/data/flume_breakwater.ini";
+  double l0 = 0.0;  // 0: the scene's
+  double duration = 20.0;
+  std::vector<std::string> sets;
+  int threads = 0;
+};
+
+std::string num(double x, int digits = 12) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, x);
+  return b;
+}
+std::string exact(double x) { return num(x, 17); }
+
+/// depth on the lattice of spacing l0: itself when a whole number of
+/// spacings, else the nearest multiple.
+double depthOnLattice(double depth, double l0) {
+  const double n = depth / l0;
+  if (std::abs(n - std::round(n)) < 1e-9 * std::max(1.0, n)) return depth;
+  return std::stod(num(std::max(1.0, std::round(n)) * l0));
+}
+
+// Keys the sweep sets itself: each has its own option.
+const std::map<std::string, std::string> kSweepKeys = {
+    {"domain.l0", "--l0"},
+    {"time.end_time", "--duration"},
+    {"water.flume.height", "the case's tide"},
+    {"wavemaker.paddle.depth", "the case's tide"},
+    {"wavemaker.paddle.period", "the case's wave"},
+    {"body.breakwater.model", "the case's body model"}};
+// Keys read from the scene (with --set) and moved with the tide.
+const std::set<std::string> kTideKeys = {"body.breakwater.y", "body.breakwater.moorings"};
+
+std::string keyOf(const std::string& set) { return set.substr(0, set.find('=')); }
+
+void checkSets(const Options& o) {
+  for (const auto& s : o.sets) {
+    const auto it = kSweepKeys.find(keyOf(s));
+    if (it != kSweepKeys.end())
+      throw InputError("<command line>: --set '" + s + "': the sweep sets " + it->first + " itself (" + it->second + ")");
+  }
+  if (o.l0 < 0 || !std::isfinite(o.l0)) throw InputError("<command line>: --l0 " + num(o.l0) + ": must be > 0");
+  if (!(o.duration > 0) || !std::isfinite(o.duration))
+    throw InputError("<command line>: --duration " + num(o.duration) + ": must be > 0");
+}
+
+struct CaseScene {
+  SceneDescription d;
+  std::vector<std::string> overrides;
+  double depth = 0.0;  ///< as run
+};
+
+/// The case's scene: the scene file with the user's --set, the tide, the
+/// wave and the body model. InputError on bad input, before anything runs.
+CaseScene caseScene(const Options& o, const Case& c) {
+  const std::string& file = c.body == "none" ? o.scene_none : o.scene_body;
+  const SceneDescription base = readScene(file, o.sets);  // the scene's own depth, body place and lines
+  const double l0 = o.l0 > 0 ? o.l0 : base.sim.l0;
+  CaseScene cs;
+  cs.depth = depthOnLattice(c.wave.depth, l0);
+  auto& v = cs.overrides;
+  v = {"domain.l0=" + num(l0), "time.end_time=" + num(o.duration), "water.flume.height=" + num(cs.depth),
+       "wavemaker.paddle.depth=" + num(cs.depth), "wavemaker.paddle.period=" + num(c.wave.period)};
+  if (!base.vm.count("water.flume.height") || !base.vm.count("wavemaker.paddle.depth"))
+    throw InputError(file + ": the sweep needs [water.flume] and [wavemaker.paddle]");
+  if (c.body != "none") {
+    if (!base.vm.count("body.breakwater.y")) throw InputError(file + ": the sweep needs [body.breakwater]");
+    const double dy = cs.depth - base.vm["water.flume.height"].as<double>();
+    const double yc = base.vm["body.breakwater.y"].as<double>(), xc = base.vm["body.breakwater.x"].as<double>();
+    v.push_back("body.breakwater.model=" + c.body);
+    v.push_back("body.breakwater.y=" + num(yc + dy));
+    const std::string key = "body.breakwater.moorings";
+    const auto lines = bodies::parseMoorings(base.vm[key].as<std::string>(), OptionSource{file}, key);
+    std::string m;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const auto& s = lines[i];
+      const double ax = xc + s.attachment.x(), ay = yc + s.attachment.y();  // attachment at rest
+      const double h = ax - s.anchor.x(), rise = ay - s.anchor.y();
+      if (!(rise > 0))
+        throw InputError(file + ": key '" + key + "': mooring line " + std::to_string(i + 1) +
+                         " does not rise from its anchor: the sweep cannot move it with the tide");
+      const double f = (rise + dy) / rise, length = std::hypot(h, rise), stretch = length - s.rest_length;
+      m += (i ? "; " : "") + num(ax - h * f) + " " + num(s.anchor.y()) + " " + num(s.attachment.x()) + " " +
+           num(s.attachment.y()) + " " + num(s.stiffness) + " " + num(length * f - stretch);
+    }
+    v.push_back(key + "=" + m);
+  }
+  for (const auto& s : o.sets)
+    if (!kTideKeys.count(keyOf(s))) v.push_back(s);
+  cs.d = readScene(file, v);
+  return cs;
+}
+
+// ------------------------------------------------------------ the window
+
+struct Window {
+  double cg = 0, ramp = 0, x_far = 0, x_end = 0, ta = 0, tb = 0, late = 0, end = 0;
+};
+
+double key(const SceneDescription& d, const std::string& k) {
+  if (!d.vm.count(k)) throw InputError(d.path + ": the sweep needs the key '" + k + "'");
+  return d.vm[k].as<double>();
+}
+
+const std::vector<std::string> kGauges = {"g4", "g5", "g6"}, kTriple = {"g6", "r1", "r2"};
+
+Window windowOf(const SceneDescription& d, double period, double depth, double duration) {
+  Window w;
+  const double g = std::abs(d.sim.gravity.y());
+  w.cg = waves::groupVelocity(period, depth, g);
+  w.ramp = period * key(d, "wavemaker.paddle.ramp_periods");
+  w.x_end = key(d, "tank.main.x") + key(d, "tank.main.width");
+  for (const auto& n : {"g4", "g5", "g6", "r1", "r2"})
+    if (d.vm.count(std::string("gauge.") + n + ".x")) w.x_far = std::max(w.x_far, key(d, std::string("gauge.") + n + ".x"));
+  w.ta = w.ramp + w.x_far / w.cg;
+  w.tb = std::min(duration, 0.5 * w.ramp + (2.0 * w.x_end - w.x_far) / w.cg);
+  w.late = w.ramp + (2.0 * w.x_end - w.x_far) / w.cg;
+  w.end = duration;
+  return w;
+}
+
+// ------------------------------------------------------------ one case
+
+std::map<std::string, analysis::Series> readSeries(const fs::path& csv, const std::vector<std::string>& want) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error("cannot read " + csv.string());
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  std::map<std::string, std::size_t> at;
+  for (const auto& w : want) {
+    const auto it = std::find(cols.begin(), cols.end(), w);
+    if (it == cols.end()) throw std::runtime_error(csv.string() + ": no column " + w);
+    at[w] = std::size_t(it - cols.begin());
+  }
+  std::map<std::string, analysis::Series> s;
+  std::vector<double> row(cols.size());
+  while (std::getline(in, line)) {
+    const char* p = line.c_str();
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      char* e = nullptr;
+      row[i] = std::strtod(p, &e);
+      p = *e == ',' ? e + 1 : e;
+    }
+    for (const auto& w : want) {
+      s[w].t.push_back(row[0]);
+      s[w].y.push_back(row[at[w]]);
+    }
+  }
+  return s;
+}
+
+constexpr double kSample = 0.005;  // [s] uniform resampling of the variable-step series
+
+analysis::UniformSeries uniform(const analysis::Series& s, double t1) {
+  analysis::UniformSeries u;
+  u.t0 = 0.0;
+  u.dt = kSample;
+  analysis::Series z = s;  // the series starts after the first step; t = 0 is the still water, eta = 0
+  z.t.insert(z.t.begin(), 0.0);
+  z.y.insert(z.y.begin(), 0.0);
+  u.y = analysis::resample(z, 0.0, t1, kSample);
+  return u;
+}
+
+int runCase(const Options& o, int k) {
+  const Case c = caseOf(k);
+  CaseScene cs = caseScene(o, c);
+  const auto& d = cs.d;
+  const Window w = windowOf(d, c.wave.period, cs.depth, o.duration);
+  std::vector<std::string> gauges;
+  for (const auto& n : kGauges) {
+    key(d, "gauge." + n + ".x");
+    gauges.push_back("gauge." + n);
+  }
+  const bool triple = d.vm.count("gauge.r1.x") && d.vm.count("gauge.r2.x");
+  if (triple)
+    for (const auto& n : {"r1", "r2"}) gauges.push_back(std::string("gauge.") + n);
+  const fs::path dir = fs::path(o.out) / ("case_" + std::to_string(k));
+  fs::create_directories(dir);
+  fs::remove(dir / "result.csv");
+  RunControl ctl;
+  ctl.command_line = "flume_sweep --case " + std::to_string(k);
+  ctl.overrides = cs.overrides;
+  std::fprintf(stderr, "case %d: %s tide (depth %g m), T = %g s (prototype %g s), body %s, l0 = %g m, %g s\n", k,
+               c.wave.tide, cs.depth, c.wave.period, c.wave.prototype, c.body.c_str(), d.sim.l0, o.duration);
+  std::string shown;
+  for (const auto& v : cs.overrides) shown += " --set '" + v + "'";
+  std::fprintf(stderr, "case %d: %s%s\n", k, (c.body == "none" ? o.scene_none : o.scene_body).c_str(), shown.c_str());
+  const RunSummary sum = runScene(d, dir, ctl);
+  if (!sum.completed) {
+    std::fprintf(stderr, "case %d: the run failed: %s\n", k, sum.failure.c_str());
+    return 1;
+  }
+
+  // Analysis over the window (stated in the result and the table).
+  const double T = c.wave.period, g = std::abs(d.sim.gravity.y());
+  const double L = waves::wavelength(T, cs.depth, g), kw = 2.0 * M_PI / L;
+  auto series = readSeries(sum.csv, gauges);
+  std::map<std::string, analysis::UniformSeries> u;
+  for (const auto& n : gauges) u[n] = uniform(series[n], std::min(o.duration, sum.sim_time));
+  std::map<std::string, std::string> r;
+  std::vector<std::string> order;
+  auto put = [&](const std::string& name, const std::string& value) {
+    order.push_back(name);
+    r[name] = value;
+  };
+  put("case", std::to_string(k));
+  put("tide", c.wave.tide);
+  put("depth_table_m", num(c.wave.depth));
+  put("depth_m", num(cs.depth));
+  put("period_s", num(T));
+  put("prototype_period_s", num(c.wave.prototype));
+  put("body", c.body);
+  put("l0_m", num(d.sim.l0));
+  put("duration_s", num(o.duration));
+  put("target_wavelength_m", exact(L));
+  put("group_velocity_m_s", exact(w.cg));
+  put("window_start_s", exact(w.ta));
+  put("window_end_s", exact(w.tb));
+  std::string notes;
+  auto note = [&](const std::string& s) {
+    notes += (notes.empty() ? "" : "; ") + s;
+    std::fprintf(stderr, "case %d: %s\n", k, s.c_str());
+  };
+  if (w.tb - w.ta < T) note("the window [" + num(w.ta, 4) + ", " + num(w.tb, 4) + "] s is shorter than one period: run longer (--duration)");
+  std::map<std::string, std::complex<double>> z1;
+  double period = kNaN;
+  for (const auto& n : kGauges) {
+    const auto& s = u["gauge." + n];
+    double H = kNaN, H1 = kNaN;
+    try {
+      H = analysis::zeroUpCrossing(s, w.ta, w.tb).mean_height;
+    } catch (const std::exception& e) {
+      note(n + " zero crossing: " + e.what());
+    }
+    try {
+      const auto f = analysis::fitHarmonics(s, T, w.ta, w.tb, 3);
+      H1 = 2.0 * f.amplitude(1);
+      z1[n] = f.z[0];
+    } catch (const std::exception& e) {
+      note(n + " harmonics: " + e.what());
+    }
+    put("x_" + n + "_m", num(key(d, "gauge." + n + ".x")));
+    put("H_" + n + "_m", exact(H));
+    put("H1_" + n + "_m", exact(H1));
+  }
+  try {
+    period = analysis::dominantWavePeriod(u["gauge.g4"], w.ta, w.tb, 0.5 * T, 2.0 * T);
+  } catch (const std::exception& e) {
+    note(std::string("period: ") + e.what());
+  }
+  put("measured_period_s", exact(period));
+  // Wavelength of the incident wave: phase between g4 and g6 without the
+  // body (with it, the body stands between them).
+  double Lm = kNaN;
+  if (c.body == "none" && z1.count("g4") && z1.count("g6"))
+    Lm = analysis::wavelengthFromPhase(z1["g4"], z1["g6"], key(d, "gauge.g6.x") - key(d, "gauge.g4.x"), L);
+  put("measured_wavelength_m", exact(Lm));
+  double kr = kNaN;
+  if (triple && w.end - w.late < T) {
+    note("no absorber reflection: the end wall's reflection is back at the gauges g6, r1, r2 at " + num(w.late, 4) +
+         " s, less than one period before the end of the run");
+  } else if (triple) {
+    try {
+      std::vector<analysis::UniformSeries> rec;
+      std::vector<double> xs;
+      for (const auto& n : kTriple) {
+        rec.push_back(u["gauge." + n]);
+        xs.push_back(key(d, "gauge." + n + ".x"));
+      }
+      kr = analysis::separateIncidentReflected(rec, xs, T, kw, w.late, w.end).reflection_coefficient;
+    } catch (const std::exception& e) {
+      note(std::string("reflection over [") + num(w.late, 4) + ", " + num(w.end, 4) + "] s: " + e.what());
+    }
+  }
+  put("reflection_window_start_s", exact(w.late));
+  put("absorber_reflection", exact(kr));
+  put("wall_s", num(sum.wall_seconds, 6));
+  put("particles", std::to_string(sum.particles));
+  put("steps", std::to_string(sum.steps));
+  std::replace(notes.begin(), notes.end(), ',', ';');
+  put("notes", notes);
+  std::ofstream out(dir / "result.csv");
+  for (std::size_t i = 0; i < order.size(); ++i) out << (i ? "," : "") << order[i];
+  out << "\n";
+  for (std::size_t i = 0; i < order.size(); ++i) out << (i ? "," : "") << r[order[i]];
+  out << "\n";
+  if (!out) throw std::runtime_error("cannot write " + (dir / "result.csv").string());
+  std::fprintf(stderr, "case %d: done in %.1f s; window [%.3f, %.3f] s; H at g4, g5, g6 = %s, %s, %s m -> %s\n", k,
+               sum.wall_seconds, w.ta, w.tb, num(std::stod(r["H_g4_m"]), 4).c_str(),
+               num(std::stod(r["H_g5_m"]), 4).c_str(), num(std::stod(r["H_g6_m"]), 4).c_str(),
+               (dir / "result.csv").c_str());
+  return 0;
+}
+
+// ------------------------------------------------------------ collect
+
+using Row = std::map<std::string, std::string>;
+
+Row readResult(const fs::path& dir) {
+  const fs::path f = dir / "result.csv";
+  std::ifstream in(f);
+  if (!in)
+    throw InputError(dir.string() + ": no result.csv (the case has not run, or failed: see " +
+                     (dir / "log.txt").string() + " if it ran under --jobs)");
+  std::string h, v;
+  std::getline(in, h);
+  std::getline(in, v);
+  std::vector<std::string> hs, vs;
+  std::stringstream a(h), b(v);
+  for (std::string s; std::getline(a, s, ',');) hs.push_back(s);
+  for (std::string s; std::getline(b, s, ',');) vs.push_back(s);
+  if (!v.empty() && v.back() == ',') vs.push_back("");
+  if (hs.empty() || hs.size() != vs.size()) throw InputError(f.string() + ": not a flume_sweep result (header and row differ)");
+  Row r;
+  for (std::size_t i = 0; i < hs.size(); ++i) r[hs[i]] = vs[i];
+  for (const auto& k : {"case", "tide", "body", "l0_m", "duration_s", "H_g4_m", "H_g5_m", "H_g6_m"})
+    if (!r.count(k)) throw InputError(f.string() + ": no column " + std::string(k));
+  return r;
+}
+
+double val(const Row& r, const std::string& k) {
+  const auto it = r.find(k);
+  return it == r.end() || it->second.empty() ? kNaN : std::strtod(it->second.c_str(), nullptr);
+}
+
+double kt(double out, double in) {
+  if (!std::isfinite(out) || !std::isfinite(in) || !(in > 0)) return kNaN;
+  return analysis::transmissivity(out, in);
+}
+
+int collect(const std::string& outdir) {
+  if (!fs::is_directory(outdir)) throw InputError("--collect " + outdir + ": no such folder");
+  std::map<int, Row> rows;
+  for (const auto& e : fs::directory_iterator(outdir)) {
+    const std::string n = e.path().filename().string();
+    if (!e.is_directory() || n.rfind("case_", 0) != 0) continue;
+    const std::string idx = n.substr(5);
+    if (idx.empty() || idx.find_first_not_of("0123456789") != std::string::npos) continue;
+    const int k = std::stoi(idx);
+    Row r = readResult(e.path());
+    if (r["case"] != std::to_string(k)) throw InputError(e.path().string() + "/result.csv: case " + r["case"] + " in the folder of case " + idx);
+    rows[k] = r;
+  }
+  if (rows.empty()) throw InputError("--collect " + outdir + ": no case_K folders (run the cases with --case K --out " + outdir + ")");
+  const Row& first = rows.begin()->second;
+  for (const auto& [k, r] : rows)
+    for (const auto& key : {"l0_m", "duration_s"})
+      if (r.at(key) != first.at(key))
+        throw InputError(outdir + "/case_" + std::to_string(k) + ": " + key + " = " + r.at(key) + ", other cases " +
+                         first.at(key) + ": the cases are from different sweeps");
+  // Each row with its wave's no-body case: the incident height at 5 m (g5)
+  // and the wavelength are the no-body run's (seed: "measured at 5.0 m
+  // from the wavemaker without the breakwater").
+  const std::string csv_path = outdir + "/flume_sweep.csv", md_path = outdir + "/flume_sweep.md";
+  std::ofstream csv(csv_path), md(md_path);
+  if (!csv || !md) throw std::runtime_error("cannot write " + csv_path + " or " + md_path);
+  csv << "case,tide,depth_m,period_s,prototype_period_s,target_wavelength_m,measured_wavelength_m,incident_height_5m_m,"
+         "height_4m_m,height_6m_m,transmissivity_4m_pct,transmissivity_6m_pct,first_harmonic_height_5m_m,"
+         "first_harmonic_height_4m_m,first_harmonic_height_6m_m,first_harmonic_transmissivity_4m_pct,"
+         "first_harmonic_transmissivity_6m_pct,measured_period_4m_s,absorber_reflection,body,window_start_s,"
+         "window_end_s,reflection_window_start_s,l0_m,duration_s,particles,steps,wall_s\n";
+  std::ostringstream tab;
+  tab << "| tide | depth m | T s | Tp s | L target m | L measured m | H inc 5 m | H 4 m | H 6 m | Kt 4 m % | Kt 6 m % "
+         "| Kr absorber | body | window s | wall s |\n";
+  tab << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  double wall = 0;
+  for (const auto& [k, r] : rows) {
+    const int base = k - k % 3;
+    const Row* none = rows.count(base) ? &rows.at(base) : nullptr;
+    const double Hin = none ? val(*none, "H_g5_m") : kNaN, H1in = none ? val(*none, "H1_g5_m") : kNaN;
+    const double Lm = none ? val(*none, "measured_wavelength_m") : kNaN;
+    const double H4 = val(r, "H_g4_m"), H6 = val(r, "H_g6_m"), H14 = val(r, "H1_g4_m"), H16 = val(r, "H1_g6_m");
+    const double kt4 = kt(H4, Hin), kt6 = kt(H6, Hin);
+    wall += val(r, "wall_s");
+    csv << k << "," << r.at("tide") << "," << r.at("depth_m") << "," << r.at("period_s") << "," << r.at("prototype_period_s")
+        << "," << r.at("target_wavelength_m") << "," << exact(Lm) << "," << exact(Hin) << "," << exact(H4) << ","
+        << exact(H6) << "," << exact(kt4) << "," << exact(kt6) << "," << exact(H1in) << "," << exact(H14) << ","
+        << exact(H16) << "," << exact(kt(H14, H1in)) << "," << exact(kt(H16, H1in)) << "," << r.at("measured_period_s")
+        << "," << r.at("absorber_reflection") << "," << r.at("body") << "," << r.at("window_start_s") << ","
+        << r.at("window_end_s") << "," << r.at("reflection_window_start_s") << "," << r.at("l0_m") << ","
+        << r.at("duration_s") << "," << r.at("particles") << "," << r.at("steps") << "," << r.at("wall_s") << "\n";
+    auto f = [](double x, int p) { return std::isfinite(x) ? num(x, p) : std::string("-"); };
+    tab << "| " << r.at("tide") << " | " << r.at("depth_m") << " | " << r.at("period_s") << " | "
+        << r.at("prototype_period_s") << " | " << f(val(r, "target_wavelength_m"), 4) << " | " << f(Lm, 4) << " | "
+        << f(Hin, 3) << " | " << f(H4, 3) << " | " << f(H6, 3) << " | " << f(kt4, 3) << " | " << f(kt6, 3) << " | "
+        << f(val(r, "absorber_reflection"), 2) << " | " << r.at("body") << " | " << f(val(r, "window_start_s"), 4)
+        << "-" << f(val(r, "window_end_s"), 4) << " | " << f(val(r, "wall_s"), 4) << " |\n";
+  }
+  std::ostringstream head;
+  head << "# Table 1 sweep: transmissivity of the floating breakwater (seed section 3.2, eq 25)\n\n"
+       << rows.size() << " case(s), l0 = " << first.at("l0_m") << " m, " << first.at("duration_s")
+       << " s each, wall time " << num(wall, 5) << " s in all.\n\n"
+       << "Heights are mean zero-up-crossing heights over the window (the first-harmonic heights 2|z1| are in "
+          "flume_sweep.csv). Kt = H / H_inc x 100 % (eq 25), H_inc the height at 5 m (gauge g5) without the body, of "
+          "the same wave; the no-body rows give H(4 m) / H_inc and H(6 m) / H_inc of the empty flume (its own loss "
+          "along the flume). The window, per wave: from the end of the paddle's start ramp reaching the farthest "
+          "gauge at the group velocity, to the ramp's middle returning there after a reflection from the flume's end "
+          "wall (or the end of the run). L measured: phase between the gauges at 4 and 6 m without the body. Kr "
+          "absorber: Mansard & Funke (1980) on the gauges at 6.0, 6.3, 6.8 m, over the time after the end wall's "
+          "reflection has returned to them (to the end of the run); '-' where that is shorter than one period. "
+          "The body's own reflection is not given (one gauge only in front of it).\n\n";
+  md << head.str() << tab.str();
+  std::cout << head.str() << tab.str();
+  for (const auto& [k, r] : rows)
+    if (r.count("notes") && !r.at("notes").empty()) {
+      md << "\ncase " << k << ": " << r.at("notes") << "\n";
+      std::cout << "\ncase " << k << ": " << r.at("notes") << "\n";
+    }
+  std::cout << "\nwrote " << csv_path << " and " << md_path << "; plot: /usr/bin/python3 benchmarks/plot_flume_sweep.py "
+            << outdir << "\n";
+  return 0;
+}
+
+// ------------------------------------------------------------ --jobs
+
+std::vector<int> parseCases(const std::string& s) {
+  std::vector<int> v;
+  if (s.empty()) {
+    for (int k = 0; k < kCases; ++k) v.push_back(k);
+    return v;
+  }
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');) {
+    char* e = nullptr;
+    const long k = std::strtol(t.c_str(), &e, 10);
+    if (t.empty() || *e != '\0') throw InputError("<command line>: --cases '" + s + "': '" + t + "' is not a case index");
+    caseOf(int(k));
+    v.push_back(int(k));
+  }
+  return v;
+}
+
+int runJobs(const Options& o, const std::vector<int>& cases, int jobs) {
+  if (jobs < 1 || jobs > 1024) throw InputError("<command line>: --jobs " + std::to_string(jobs) + ": must be 1 .. 1024");
+  for (int k : cases) caseScene(o, caseOf(k));  // every case's input checked before any runs
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  std::vector<std::string> common = {self, "--out", o.out, "--duration", exact(o.duration), "--scene-none", o.scene_none,
+                                     "--scene-body", o.scene_body};
+  if (o.l0 > 0) common.insert(common.end(), {"--l0", exact(o.l0)});
+  if (o.threads > 0) common.insert(common.end(), {"--threads", std::to_string(o.threads)});
+  for (const auto& s : o.sets) common.insert(common.end(), {"--set", s});
+  std::map<pid_t, int> running;
+  std::vector<int> failed;
+  std::size_t next = 0;
+  auto reap = [&] {
+    int status = 0;
+    const pid_t p = waitpid(-1, &status, 0);
+    if (p <= 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    const int k = running.at(p);
+    running.erase(p);
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    std::fprintf(stderr, "case %d %s (%s/case_%d/log.txt)\n", k, ok ? "done" : "FAILED", o.out.c_str(), k);
+    if (!ok) failed.push_back(k);
+  };
+  while (next < cases.size() || !running.empty()) {
+    if (next < cases.size() && int(running.size()) < jobs) {
+      const int k = cases[next++];
+      const fs::path dir = fs::path(o.out) / ("case_" + std::to_string(k));
+      fs::create_directories(dir);
+      std::vector<std::string> args = common;
+      args.insert(args.end(), {"--case", std::to_string(k)});
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      posix_spawn_file_actions_t fa;
+      posix_spawn_file_actions_init(&fa);
+      const std::string log = (dir / "log.txt").string();
+      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+      pid_t pid = 0;
+      const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, argv.data(), environ);
+      posix_spawn_file_actions_destroy(&fa);
+      if (rc != 0) throw std::runtime_error("cannot start " + self + ": " + std::strerror(rc));
+      running[pid] = k;
+      std::fprintf(stderr, "case %d started (pid %d)\n", k, int(pid));
+    } else {
+      reap();
+    }
+  }
+  if (!failed.empty()) {
+    std::fprintf(stderr, "flume_sweep: %zu case(s) failed:", failed.size());
+    for (int k : failed) std::fprintf(stderr, " %d", k);
+    std::fprintf(stderr, " (see their log.txt); not collected\n");
+    return 1;
+  }
+  return collect(o.out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  int case_index = -1, jobs = 0;
+  std::string collect_dir, cases;
+  po::options_description desc(
+      "flume_sweep: the seed's Table 1 (3 periods x 2 tides x {no body, passive solid, equations of motion})\n"
+      "  flume_sweep --list                     the cases, one per line: index, tide, depth, T, Tp, body\n"
+      "  flume_sweep --case K --out OUT         run case K into OUT/case_K/\n"
+      "  flume_sweep --collect OUT              merge OUT/case_*/result.csv into OUT/flume_sweep.{csv,md}\n"
+      "  flume_sweep --jobs N --out OUT         run every case, N at a time (child processes), then collect\n"
+      "Options");
+  desc.add_options()("help,h", "this help")("list", "print the cases")(
+      "case", po::value(&case_index), "run case K (0 .. 17)")("jobs", po::value(&jobs), "run the cases N at a time")(
+      "cases", po::value(&cases), "with --jobs or --list: only these cases (comma-separated indices)")(
+      "collect", po::value(&collect_dir), "merge the per-case results in this folder")(
+      "out,o", po::value(&o.out), "output folder (default results/flume_sweep)")(
+      "l0", po::value(&o.l0), "particle spacing [m] (default: the scenes', 0.02)")(
+      "duration", po::value(&o.duration), "simulated time per case [s] (default 20, the seed's)")(
+      "set", po::value(&o.sets)->composing(), "section.key=value scene override for every case (repeatable)")(
+      "threads", po::value(&o.threads), "OpenMP threads per case (default: all, or OMP_NUM_THREADS)")(
+      "scene-none", po::value(&o.scene_none), "the no-body scene (default data/flume.ini)")(
+      "scene-body", po::value(&o.scene_body), "the breakwater scene (default data/flume_breakwater.ini)");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "flume_sweep: <command line>: " << e.what() << "\n" << desc;
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << desc;
+    return 0;
+  }
+  const int modes = int(vm.count("list")) + int(vm.count("case")) + int(vm.count("jobs")) + int(vm.count("collect"));
+  if (modes != 1) {
+    std::cerr << "flume_sweep: <command line>: give exactly one of --list, --case, --jobs, --collect\n" << desc;
+    return 2;
+  }
+  if (o.threads < 0 || o.threads > 1024) {
+    std::cerr << "flume_sweep: <command line>: --threads " << o.threads << ": must be 1 .. 1024\n";
+    return 2;
+  }
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  try {
+    checkSets(o);
+    if (vm.count("list")) {
+      for (int k : parseCases(cases)) {
+        const Case c = caseOf(k);
+        std::printf("%d\ttide=%s\tdepth=%g\tT=%g\tTp=%g\tbody=%s\n", k, c.wave.tide, c.wave.depth, c.wave.period,
+                    c.wave.prototype, c.body.c_str());
+      }
+      return 0;
+    }
+    if (vm.count("case")) return runCase(o, case_index);
+    if (vm.count("jobs")) return runJobs(o, parseCases(cases), jobs);
+    return collect(collect_dir);
+  } catch (const InputError& e) {
+    std::cerr << "flume_sweep: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "flume_sweep: error: " << e.what() << "\n";
+    return 1;
+  }
+}

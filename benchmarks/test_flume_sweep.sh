@@ -1,0 +1,81 @@
+#!/bin/bash
+# ctest flume_sweep_split_run_collect: the Table 1 sweep's split-run-collect
+# path on a coarse sweep, the way a cluster runs it, with GNU parallel
+# (Debian's `parallel`) as the engine:
+#   flume_sweep --list | parallel flume_sweep --case {} ; flume_sweep --collect
+# then the same cases by flume_sweep --jobs 2 (child processes of itself).
+# Checks: the list has the 18 cases of Table 1; collect's table has a row for
+# every case run, with finite heights at the three gauges and a finite
+# transmissivity for the body case; --jobs 2 gives the same table, number
+# for number (the wall-time column aside), as the split path (the same build
+# and thread count give the same run); bad input (an unknown case, a missing
+# folder for --collect, a case folder without results) exits 2 naming it.
+# The sweep is coarse so that it runs in seconds: l0 = 0.08 m (the tank and
+# paddle heights set to whole multiples of it; the depths are laid on the
+# lattice by the sweep: 0.80 m), dt <= 0.01 s, 12.5 s of the 12 m flume, the
+# low-tide 4.0 s wave without and with the passive-solid breakwater (cases
+# 0 and 1). Its window is [8.7, 12.5] s: about 3 periods.
+# Usage: test_flume_sweep.sh FLUME_SWEEP WORKDIR. Exit 77 (ctest SKIP) when
+# GNU parallel is not installed.
+set -u
+sweep=$1
+work=$2
+if ! command -v parallel >/dev/null 2>&1; then
+  echo "SKIP: GNU parallel is not installed (apt-get install parallel); the split-run-collect path needs it"
+  exit 77
+fi
+fail() { echo "FAIL: $*"; exit 1; }
+rm -rf "$work" && mkdir -p "$work" || fail "cannot make $work"
+opts=(--l0 0.08 --duration 12.5 --threads 1 --set tank.main.height=1.44 --set wavemaker.paddle.height=1.28
+      --set time.dt=0.01 --set output.snapshot_interval=0)
+cases="0,1"
+
+# The list: 18 cases, index first.
+n=$("$sweep" --list | wc -l)
+[ "$n" = 18 ] || fail "--list printed $n cases, not 18"
+"$sweep" --list --cases "$cases" | cut -f1 > "$work/cases.txt"
+[ "$(tr '\n' ' ' < "$work/cases.txt")" = "0 1 " ] || fail "--list --cases $cases printed $(cat "$work/cases.txt")"
+
+# Split, run (GNU parallel, 2 at a time), collect.
+parallel --halt now,fail=1 -j2 "$sweep" --case {} --out "$work/split" "${opts[@]}" '>' "$work/split_{}.log" '2>&1' \
+  :::: "$work/cases.txt" || { cat "$work"/split_*.log; fail "a case failed under GNU parallel"; }
+"$sweep" --collect "$work/split" > "$work/collect.log" 2>&1 || { cat "$work/collect.log"; fail "--collect failed"; }
+table="$work/split/flume_sweep.csv"
+[ -f "$work/split/flume_sweep.md" ] || fail "no markdown table"
+rows=$(($(wc -l < "$table") - 1))
+[ "$rows" = 2 ] || fail "collect's table has $rows rows, not 2"
+# Every row: finite heights at 4 and 6 m and, for the body case, finite
+# incident height and transmissivity (awk: a number, not nan or inf).
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+  function finite(v) { return v ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/ && v + 0 > 0 }
+  { if (!finite($c["height_4m_m"]) || !finite($c["height_6m_m"]) || !finite($c["incident_height_5m_m"])) {
+      print "case " $1 ": heights " $c["height_4m_m"] ", " $c["height_6m_m"] ", incident " $c["incident_height_5m_m"]; bad = 1 }
+    if ($c["body"] != "none" && !finite($c["transmissivity_6m_pct"])) { print "case " $1 ": Kt " $c["transmissivity_6m_pct"]; bad = 1 }
+    print "case " $1 " (" $c["body"] "): H(4 m) " $c["height_4m_m"] " m, H(6 m) " $c["height_6m_m"] " m, H_inc(5 m) " \
+      $c["incident_height_5m_m"] " m, Kt(6 m) " $c["transmissivity_6m_pct"] " %, window " $c["window_start_s"] "-" $c["window_end_s"] " s" }
+  END { exit bad }' "$table" || fail "a row without finite heights"
+cut -d, -f1 "$table" | tail -n +2 | tr '\n' ' ' | grep -qx "0 1 " || fail "the table's cases are not 0 and 1"
+
+# The same cases by --jobs 2: the same numbers.
+"$sweep" --jobs 2 --cases "$cases" --out "$work/jobs" "${opts[@]}" > "$work/jobs.log" 2>&1 ||
+  { cat "$work/jobs.log" "$work"/jobs/case_*/log.txt; fail "--jobs 2 failed"; }
+nowall() { awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "wall_s") w = i } { $w = ""; print }' OFS=, "$1"; }
+diff <(nowall "$table") <(nowall "$work/jobs/flume_sweep.csv") > "$work/diff.txt" ||
+  { cat "$work/diff.txt"; fail "--jobs 2 and the split path give different tables"; }
+
+# Bad input: exit 2 and a message naming what.
+expect2() {
+  local what=$1; shift
+  "$@" > "$work/bad.log" 2>&1
+  local rc=$?
+  [ $rc = 2 ] || { cat "$work/bad.log"; fail "$what: exit $rc, not 2"; }
+  grep -q -- "$what" "$work/bad.log" || { cat "$work/bad.log"; fail "the message does not name '$what'"; }
+}
+expect2 "--case 18" "$sweep" --case 18 --out "$work/bad"
+[ ! -e "$work/bad" ] || fail "--case 18 wrote $work/bad"
+expect2 "$work/missing" "$sweep" --collect "$work/missing"
+mkdir -p "$work/split/case_5"
+expect2 "$work/split/case_5" "$sweep" --collect "$work/split"
+expect2 "domain.l0" "$sweep" --case 0 --out "$work/bad" --set domain.l0=0.04
+echo "flume_sweep: split-run-collect with GNU parallel and --jobs 2 agree; bad input exits 2"
+exit 0
