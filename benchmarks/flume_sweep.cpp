@@ -270,11 +270,27 @@ analysis::UniformSeries uniform(const analysis::Series& s, double t1) {
   return u;
 }
 
+/// The window of a case; InputError when the run is too short to hold one
+/// period of it (nothing would be measured).
+Window checkedWindow(const Options& o, const Case& c, const CaseScene& cs) {
+  const Window w = windowOf(cs.d, c.wave.period, cs.depth, o.duration);
+  if (w.tb - w.ta < c.wave.period) {
+    const double need = w.ta + c.wave.period;
+    throw InputError("<command line>: --duration " + num(o.duration) + ": case " + std::to_string(c.index) +
+                     " is analysed from t = " + num(w.ta, 4) + " s (the end of the paddle's start ramp at the gauge at " +
+                     num(w.x_far, 4) + " m) and needs at least one period after it: --duration " + num(need, 4) +
+                     (need > 0.5 * w.ramp + (2.0 * w.x_end - w.x_far) / w.cg
+                          ? " (longer than the time the end wall's reflection takes to return: a longer flume is needed)"
+                          : " or more"));
+  }
+  return w;
+}
+
 int runCase(const Options& o, int k) {
   const Case c = caseOf(k);
   CaseScene cs = caseScene(o, c);
   const auto& d = cs.d;
-  const Window w = windowOf(d, c.wave.period, cs.depth, o.duration);
+  const Window w = checkedWindow(o, c, cs);
   std::vector<std::string> gauges;
   for (const auto& n : kGauges) {
     key(d, "gauge." + n + ".x");
@@ -330,12 +346,22 @@ int runCase(const Options& o, int k) {
     notes += (notes.empty() ? "" : "; ") + s;
     std::fprintf(stderr, "case %d: %s\n", k, s.c_str());
   };
-  if (w.tb - w.ta < T) note("the window [" + num(w.ta, 4) + ", " + num(w.tb, 4) + "] s is shorter than one period: run longer (--duration)");
+  if (w.tb - w.ta < 2.0 * T)
+    note("the window [" + num(w.ta, 4) + ", " + num(w.tb, 4) + "] s holds less than two periods: the zero-crossing height needs two up-crossings");
   std::map<std::string, std::complex<double>> z1;
   double period = kNaN;
   for (const auto& n : kGauges) {
     const auto& s = u["gauge." + n];
     double H = kNaN, H1 = kNaN;
+    // With the body, g5 stands in it and reads the water under its bottom,
+    // not a wave (data/flume_breakwater.ini): the incident height is the
+    // no-body case's.
+    if (n == "g5" && c.body != "none") {
+      put("x_" + n + "_m", num(key(d, "gauge." + n + ".x")));
+      put("H_" + n + "_m", exact(H));
+      put("H1_" + n + "_m", exact(H1));
+      continue;
+    }
     try {
       H = analysis::zeroUpCrossing(s, w.ta, w.tb).mean_height;
     } catch (const std::exception& e) {
@@ -541,7 +567,7 @@ std::vector<int> parseCases(const std::string& s) {
 
 int runJobs(const Options& o, const std::vector<int>& cases, int jobs) {
   if (jobs < 1 || jobs > 1024) throw InputError("<command line>: --jobs " + std::to_string(jobs) + ": must be 1 .. 1024");
-  for (int k : cases) caseScene(o, caseOf(k));  // every case's input checked before any runs
+  for (int k : cases) checkedWindow(o, caseOf(k), caseScene(o, caseOf(k)));  // every case checked before any runs
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   std::vector<std::string> common = {self, "--out", o.out, "--duration", exact(o.duration), "--scene-none", o.scene_none,
                                      "--scene-body", o.scene_body};
@@ -599,7 +625,7 @@ int runJobs(const Options& o, const std::vector<int>& cases, int jobs) {
 
 int main(int argc, char** argv) {
   Options o;
-  int case_index = -1, jobs = 0;
+  int case_index = -1, jobs = 0, show_index = -1;
   std::string collect_dir, cases;
   po::options_description desc(
       "flume_sweep: the seed's Table 1 (3 periods x 2 tides x {no body, passive solid, equations of motion})\n"
@@ -609,7 +635,8 @@ int main(int argc, char** argv) {
       "  flume_sweep --jobs N --out OUT         run every case, N at a time (child processes), then collect\n"
       "Options");
   desc.add_options()("help,h", "this help")("list", "print the cases")(
-      "case", po::value(&case_index), "run case K (0 .. 17)")("jobs", po::value(&jobs), "run the cases N at a time")(
+      "case", po::value(&case_index), "run case K (0 .. 17)")("show", po::value(&show_index),
+                                                                   "print case K's scene and overrides, do not run")("jobs", po::value(&jobs), "run the cases N at a time")(
       "cases", po::value(&cases), "with --jobs or --list: only these cases (comma-separated indices)")(
       "collect", po::value(&collect_dir), "merge the per-case results in this folder")(
       "out,o", po::value(&o.out), "output folder (default results/flume_sweep)")(
@@ -631,9 +658,10 @@ int main(int argc, char** argv) {
     std::cout << desc;
     return 0;
   }
-  const int modes = int(vm.count("list")) + int(vm.count("case")) + int(vm.count("jobs")) + int(vm.count("collect"));
+  const int modes = int(vm.count("list")) + int(vm.count("case")) + int(vm.count("jobs")) + int(vm.count("collect")) +
+                    int(vm.count("show"));
   if (modes != 1) {
-    std::cerr << "flume_sweep: <command line>: give exactly one of --list, --case, --jobs, --collect\n" << desc;
+    std::cerr << "flume_sweep: <command line>: give exactly one of --list, --case, --jobs, --collect, --show\n" << desc;
     return 2;
   }
   if (o.threads < 0 || o.threads > 1024) {
@@ -649,6 +677,16 @@ int main(int argc, char** argv) {
         std::printf("%d\ttide=%s\tdepth=%g\tT=%g\tTp=%g\tbody=%s\n", k, c.wave.tide, c.wave.depth, c.wave.period,
                     c.wave.prototype, c.body.c_str());
       }
+      return 0;
+    }
+    if (vm.count("show")) {
+      const Case c = caseOf(show_index);
+      const CaseScene cs = caseScene(o, c);
+      const Window w = checkedWindow(o, c, cs);
+      std::printf("scene %s\n", cs.d.path.c_str());
+      for (const auto& v : cs.overrides) std::printf("--set %s\n", v.c_str());
+      std::printf("window %.6g %.6g s (group velocity %.6g m/s, farthest gauge %.6g m, end wall %.6g m)\n", w.ta, w.tb,
+                  w.cg, w.x_far, w.x_end);
       return 0;
     }
     if (vm.count("case")) return runCase(o, case_index);

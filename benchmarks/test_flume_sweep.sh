@@ -25,7 +25,8 @@ if ! command -v parallel >/dev/null 2>&1; then
   exit 77
 fi
 fail() { echo "FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work" || fail "cannot make $work"
+rm -rf "$work"
+mkdir -p "$work" || fail "cannot make $work"
 opts=(--l0 0.08 --duration 12.5 --threads 1 --set tank.main.height=1.44 --set wavemaker.paddle.height=1.28
       --set time.dt=0.01 --set output.snapshot_interval=0)
 cases="0,1"
@@ -35,6 +36,31 @@ n=$("$sweep" --list | wc -l)
 [ "$n" = 18 ] || fail "--list printed $n cases, not 18"
 "$sweep" --list --cases "$cases" | cut -f1 > "$work/cases.txt"
 [ "$(tr '\n' ' ' < "$work/cases.txt")" = "0 1 " ] || fail "--list --cases $cases printed $(cat "$work/cases.txt")"
+
+# What moves with the tide (the scene: depth 0.82 m, centre y = 0.78 m,
+# lines at 45 degrees from anchors at 4.10 and 5.90 m to the bottom corners,
+# rest length 0.92450 m). Deeper by dy, the centre rises by dy, each anchor
+# slides out by dy along the bed (the line keeps its 45 degrees) and the rest
+# length grows by dy sqrt 2 (the same stretch, the same pretension). At
+# l0 = 0.04 m the depth is laid on the lattice, 0.84 m (dy = 0.02): y = 0.80,
+# anchors 4.08 and 5.92 m, as the coarse breakwater test
+# (tests/test_validation_breakwater_coarse.cpp) sets them by hand. At high
+# tide, 1.02 m (dy = 0.20): y = 0.98, anchors 3.90 and 6.10 m.
+check_show() {  # case l0 depth y anchor1 anchor2 rest_length
+  "$sweep" --show "$1" --l0 "$2" > "$work/show_$1.txt" 2>&1 || { cat "$work/show_$1.txt"; fail "--show $1 failed"; }
+  grep -qx -- "--set water.flume.height=$3" "$work/show_$1.txt" || { cat "$work/show_$1.txt"; fail "case $1: depth not $3"; }
+  grep -qx -- "--set wavemaker.paddle.depth=$3" "$work/show_$1.txt" || fail "case $1: paddle depth not $3"
+  grep -qx -- "--set body.breakwater.y=$4" "$work/show_$1.txt" || { cat "$work/show_$1.txt"; fail "case $1: y not $4"; }
+  sed -n 's/^--set body.breakwater.moorings=//p' "$work/show_$1.txt" | tr ';' '\n' |
+    awk -v a1="$5" -v a2="$6" -v L="$7" 'function abs(x) { return x < 0 ? -x : x }
+      { n++; a = n == 1 ? a1 : a2; if (NF != 6 || abs($1 - a) > 1e-9 || $2 != 0 || abs($6 - L) > 1e-8) bad = 1 }
+      END { exit bad || n != 2 }' || { cat "$work/show_$1.txt"; fail "case $1: mooring lines not at $5, $6 with L0 $7"; }
+}
+check_show 1 0.04 0.84 0.8 4.08 5.92 0.95278427125  # 0.92450 + 0.02 sqrt 2
+check_show 17 0.02 1.02 0.98 3.9 6.1 1.20734271247  # 0.92450 + 0.20 sqrt 2
+"$sweep" --show 0 --l0 0.04 > "$work/show_0.txt" 2>&1 || { cat "$work/show_0.txt"; fail "--show 0 failed"; }
+grep -qx -- "--set water.flume.height=0.84" "$work/show_0.txt" || fail "case 0: depth not 0.84"
+! grep -q "body.breakwater" "$work/show_0.txt" || fail "case 0 (no body) has body overrides"
 
 # Split, run (GNU parallel, 2 at a time), collect.
 parallel --halt now,fail=1 -j2 "$sweep" --case {} --out "$work/split" "${opts[@]}" '>' "$work/split_{}.log" '2>&1' \
