@@ -79,10 +79,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Seed Table 1 (model scale, Froude 1:10 of the prototype periods).
 struct Wave {
   const char* tide;
-  double depth, period, prototype;
+  double depth, period, prototype, wavelength;  // wavelength: Table 1's
 };
-constexpr Wave kWaves[6] = {{"low", 0.82, 1.285, 4.0},  {"low", 0.82, 1.479, 4.5},  {"low", 0.82, 1.698, 5.0},
-                            {"high", 1.02, 1.272, 4.0}, {"high", 1.02, 1.446, 4.5}, {"high", 1.02, 1.638, 5.0}};
+constexpr Wave kWaves[6] = {{"low", 0.82, 1.285, 4.0, 2.498},  {"low", 0.82, 1.479, 4.5, 3.162},
+                            {"low", 0.82, 1.698, 5.0, 3.903},  {"high", 1.02, 1.272, 4.0, 2.498},
+                            {"high", 1.02, 1.446, 4.5, 3.162}, {"high", 1.02, 1.638, 5.0, 3.903}};
 const char* const kBodies[3] = {"none", "passive_solid", "equation_of_motion"};
 constexpr int kCases = 18;
 
@@ -188,7 +189,7 @@ CaseScene caseScene(const Options& o, const Case& c) {
       m += (i ? "; " : "") + num(ax - h * f) + " " + num(s.anchor.y()) + " " + num(s.attachment.x()) + " " +
            num(s.attachment.y()) + " " + num(s.stiffness) + " " + num(length * f - stretch);
     }
-    v.push_back(key + "=" + m);
+    if (!lines.empty()) v.push_back(key + "=" + m);
   }
   for (const auto& s : o.sets)
     if (!kTideKeys.count(keyOf(s))) v.push_back(s);
@@ -337,6 +338,7 @@ int runCase(const Options& o, int k) {
   put("body", c.body);
   put("l0_m", num(d.sim.l0));
   put("duration_s", num(o.duration));
+  put("table1_wavelength_m", num(c.wave.wavelength));
   put("target_wavelength_m", exact(L));
   put("group_velocity_m_s", exact(w.cg));
   put("window_start_s", exact(w.ta));
@@ -448,8 +450,12 @@ Row readResult(const fs::path& dir) {
   if (hs.empty() || hs.size() != vs.size()) throw InputError(f.string() + ": not a flume_sweep result (header and row differ)");
   Row r;
   for (std::size_t i = 0; i < hs.size(); ++i) r[hs[i]] = vs[i];
-  for (const auto& k : {"case", "tide", "body", "l0_m", "duration_s", "H_g4_m", "H_g5_m", "H_g6_m"})
-    if (!r.count(k)) throw InputError(f.string() + ": no column " + std::string(k));
+  for (const auto& k : {"case", "tide", "depth_m", "period_s", "prototype_period_s", "body", "l0_m", "duration_s",
+                        "table1_wavelength_m", "target_wavelength_m", "window_start_s", "window_end_s",
+                        "measured_period_s", "measured_wavelength_m", "H_g4_m", "H_g5_m", "H_g6_m", "H1_g4_m", "H1_g5_m",
+                        "H1_g6_m", "absorber_reflection", "reflection_window_start_s", "particles", "steps", "wall_s"})
+    if (!r.count(k))
+      throw InputError(f.string() + ": no column " + std::string(k) + " (a result of another version: run the case again)");
   return r;
 }
 
@@ -489,15 +495,15 @@ int collect(const std::string& outdir) {
   const std::string csv_path = outdir + "/flume_sweep.csv", md_path = outdir + "/flume_sweep.md";
   std::ofstream csv(csv_path), md(md_path);
   if (!csv || !md) throw std::runtime_error("cannot write " + csv_path + " or " + md_path);
-  csv << "case,tide,depth_m,period_s,prototype_period_s,target_wavelength_m,measured_wavelength_m,incident_height_5m_m,"
+  csv << "case,tide,depth_m,period_s,prototype_period_s,table1_wavelength_m,target_wavelength_m,measured_wavelength_m,incident_height_5m_m,"
          "height_4m_m,height_6m_m,transmissivity_4m_pct,transmissivity_6m_pct,first_harmonic_height_5m_m,"
          "first_harmonic_height_4m_m,first_harmonic_height_6m_m,first_harmonic_transmissivity_4m_pct,"
          "first_harmonic_transmissivity_6m_pct,measured_period_4m_s,absorber_reflection,body,window_start_s,"
          "window_end_s,reflection_window_start_s,l0_m,duration_s,particles,steps,wall_s\n";
   std::ostringstream tab;
-  tab << "| tide | depth m | T s | Tp s | L target m | L measured m | H inc 5 m | H 4 m | H 6 m | Kt 4 m % | Kt 6 m % "
+  tab << "| tide | depth m | T s | Tp s | L Table 1 m | L target m | L measured m | H inc 5 m | H 4 m | H 6 m | Kt 4 m % | Kt 6 m % "
          "| Kr absorber | body | window s | wall s |\n";
-  tab << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  tab << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   double wall = 0;
   for (const auto& [k, r] : rows) {
     const int base = k - k % 3;
@@ -508,7 +514,7 @@ int collect(const std::string& outdir) {
     const double kt4 = kt(H4, Hin), kt6 = kt(H6, Hin);
     wall += val(r, "wall_s");
     csv << k << "," << r.at("tide") << "," << r.at("depth_m") << "," << r.at("period_s") << "," << r.at("prototype_period_s")
-        << "," << r.at("target_wavelength_m") << "," << exact(Lm) << "," << exact(Hin) << "," << exact(H4) << ","
+        << "," << r.at("table1_wavelength_m") << "," << r.at("target_wavelength_m") << "," << exact(Lm) << "," << exact(Hin) << "," << exact(H4) << ","
         << exact(H6) << "," << exact(kt4) << "," << exact(kt6) << "," << exact(H1in) << "," << exact(H14) << ","
         << exact(H16) << "," << exact(kt(H14, H1in)) << "," << exact(kt(H16, H1in)) << "," << r.at("measured_period_s")
         << "," << r.at("absorber_reflection") << "," << r.at("body") << "," << r.at("window_start_s") << ","
@@ -516,7 +522,7 @@ int collect(const std::string& outdir) {
         << r.at("duration_s") << "," << r.at("particles") << "," << r.at("steps") << "," << r.at("wall_s") << "\n";
     auto f = [](double x, int p) { return std::isfinite(x) ? num(x, p) : std::string("-"); };
     tab << "| " << r.at("tide") << " | " << r.at("depth_m") << " | " << r.at("period_s") << " | "
-        << r.at("prototype_period_s") << " | " << f(val(r, "target_wavelength_m"), 4) << " | " << f(Lm, 4) << " | "
+        << r.at("prototype_period_s") << " | " << r.at("table1_wavelength_m") << " | " << f(val(r, "target_wavelength_m"), 4) << " | " << f(Lm, 4) << " | "
         << f(Hin, 3) << " | " << f(H4, 3) << " | " << f(H6, 3) << " | " << f(kt4, 3) << " | " << f(kt6, 3) << " | "
         << f(val(r, "absorber_reflection"), 2) << " | " << r.at("body") << " | " << f(val(r, "window_start_s"), 4)
         << "-" << f(val(r, "window_end_s"), 4) << " | " << f(val(r, "wall_s"), 4) << " |\n";
@@ -527,7 +533,7 @@ int collect(const std::string& outdir) {
        << " s each, wall time " << num(wall, 5) << " s in all.\n\n"
        << "Heights are mean zero-up-crossing heights over the window (the first-harmonic heights 2|z1| are in "
           "flume_sweep.csv). Kt = H / H_inc x 100 % (eq 25), H_inc the height at 5 m (gauge g5) without the body, of "
-          "the same wave; the no-body rows give H(4 m) / H_inc and H(6 m) / H_inc of the empty flume (its own loss "
+          "the same wave. L target: linear dispersion at the depth run (core/wave_theory). The no-body rows give H(4 m) / H_inc and H(6 m) / H_inc of the empty flume (its own loss "
           "along the flume). The window, per wave: from the end of the paddle's start ramp reaching the farthest "
           "gauge at the group velocity, to the ramp's middle returning there after a reflection from the flume's end "
           "wall (or the end of the run). L measured: phase between the gauges at 4 and 6 m without the body. Kr "
@@ -572,7 +578,12 @@ int runJobs(const Options& o, const std::vector<int>& cases, int jobs) {
   std::vector<std::string> common = {self, "--out", o.out, "--duration", exact(o.duration), "--scene-none", o.scene_none,
                                      "--scene-body", o.scene_body};
   if (o.l0 > 0) common.insert(common.end(), {"--l0", exact(o.l0)});
-  if (o.threads > 0) common.insert(common.end(), {"--threads", std::to_string(o.threads)});
+  // Each child gets its share of the cores unless --threads says otherwise
+  // (N jobs of all cores each would oversubscribe them). Results are
+  // reproducible at a given thread count: give --threads to compare runs.
+  const int threads = o.threads > 0 ? o.threads : std::max(1, omp_get_max_threads() / jobs);
+  common.insert(common.end(), {"--threads", std::to_string(threads)});
+  std::fprintf(stderr, "flume_sweep: %zu case(s), %d at a time, %d thread(s) each\n", cases.size(), jobs, threads);
   for (const auto& s : o.sets) common.insert(common.end(), {"--set", s});
   std::map<pid_t, int> running;
   std::vector<int> failed;
