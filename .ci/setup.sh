@@ -7,6 +7,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 PKGS=(build-essential cmake libeigen3-dev libsundials-dev libboost-program-options-dev libhypre-dev libsuitesparse-dev
       libhdf5-dev libgtest-dev python3-matplotlib python3-h5py python3-numpy
+      parallel  # the Table 1 sweep's split-run-collect test (GNU parallel)
       clang libclang-rt-14-dev libomp-dev)  # fuzz build: clang, libFuzzer + sanitizer runtimes, clang's OpenMP
 missing=()
 for p in "${PKGS[@]}"; do
