@@ -174,6 +174,8 @@ int runCommand(int argc, char** argv) {
                 s.wall_seconds > 0 ? double(s.particles) * double(s.steps) / s.wall_seconds : 0.0, s.cg_iterations,
                 s.linear_solver.empty() ? "no pressure solve" : s.linear_solver.c_str());
     std::printf("output: %s\n        %s\n        %s\n", s.h5.c_str(), s.xdmf.c_str(), s.csv.c_str());
+    if (!s.courant_warning.empty())
+      std::cerr << "mps2d: warning: " << s.courant_warning << " (largest " << s.fixed_step_courant << " l0 per step)\n";
     if (!s.completed) {
       std::cerr << "mps2d: run failed " << s.failure << "\n"
                 << "mps2d: results up to the failure are kept in " << s.h5 << "\n";

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,22 @@
 namespace mps2d {
 
 namespace {
+
+/// The Courant condition the adaptive step enforces, checked on a fixed
+/// step: it is not enforced (the scene chose the step), but a step that lets
+/// the fastest particle cross more than time.courant l0 is worth a warning.
+void noteFixedStepCourant(const Simulation& sim, const StepReport& r, const SimulationSettings& s, RunSummary& sum) {
+  const double u = sim.fastestSpeed(), c = u * r.dt / s.l0;
+  if (c > s.time.courant && sum.courant_warning.empty()) {
+    std::ostringstream m;
+    m << "the fixed step time.dt = " << r.dt << " s exceeds the Courant condition from t = " << r.time
+      << " s: the fastest particle (fluid, wall or hull) moves at " << u << " m/s, " << c
+      << " l0 per step, above time.courant = " << s.time.courant
+      << "; reduce time.dt or use time.adaptive = true";
+    sum.courant_warning = m.str();
+  }
+  sum.fixed_step_courant = std::max(sum.fixed_step_courant, c);
+}
 
 std::vector<std::string> seriesColumns(const BuiltScene& built) {
   const Simulation& sim = *built.sim;
@@ -150,6 +167,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
         throw SimulationError(m.str());
       }
       sum.cg_iterations += last.pressure.iterations;
+      if (!d.sim.time.adaptive) noteFixedStepCourant(sim, last, d.sim, sum);
       const bool at_snapshot = sim.time() == target;
       if (last.step % d.output.series_every == 0 || at_snapshot) out.appendSeries(seriesRow(built, last, counts));
       if (at_snapshot) {

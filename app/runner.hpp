@@ -34,6 +34,11 @@ struct RunSummary {
   std::string linear_solver;  ///< the pressure solve in use (what "auto" picked)
   PhaseTimes phases;
   std::filesystem::path h5, xdmf, csv;
+  /// With a fixed step (time.adaptive = false): the largest u_max dt / l0 of
+  /// the run (u_max over every moving particle, Simulation::fastestSpeed),
+  /// and, when it exceeded time.courant, a warning saying when and by how much.
+  double fixed_step_courant = 0.0;
+  std::string courant_warning;
 };
 
 /// Builds and runs; every result written up to a failure is kept and the

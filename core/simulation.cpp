@@ -95,13 +95,21 @@ StepReport Simulation::step(double t_target) {
   return r;
 }
 
+// Every particle that moves counts: the fluid, walls driven in time (at
+// their largest speed) and equation-of-motion hulls, whose Boundary and
+// Dummy particles carry the body's rigid velocity. A hull faster than the
+// fluid beside it must not cross more than C l0 in a step either.
+double Simulation::fastestSpeed() const {
+  double umax = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) umax = std::max(umax, p_.vel[i].norm());
+  for (const auto& d : drivers_) umax = std::max(umax, d->maxSpeed());
+  return umax;
+}
+
 double Simulation::nominalTimeStep() const {
   double dt = s_.time.dt;
   if (s_.time.adaptive) {
-    double umax = 0.0;
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (p_.role[i] == Role::Fluid) umax = std::max(umax, p_.vel[i].norm());
-    for (const auto& d : drivers_) umax = std::max(umax, d->maxSpeed());
+    const double umax = fastestSpeed();
     if (umax > 0.0) dt = std::min(dt, s_.time.courant * s_.l0 / umax);
     if (s_.viscosity > 0.0) dt = std::min(dt, 0.2 * s_.l0 * s_.l0 / s_.viscosity);
     if (dt < s_.time.dt_min) {

@@ -117,6 +117,9 @@ class Simulation {
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
   const SimulationSettings& settings() const { return s_; }
+  /// Largest speed of any particle now (fluid, walls, hulls), or of a driven
+  /// wall group at any time: the u_max of the Courant condition [m/s].
+  double fastestSpeed() const;
   const KernelConstants& kernel() const { return kc_; }
   const NeighborList& neighbors() const { return nb_; }
   const PressureSolver& pressureSolver() const { return ppe_; }

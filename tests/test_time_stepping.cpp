@@ -14,7 +14,9 @@
 #include <unistd.h>
 
 #include "app/runner.hpp"
+#include "app/scene.hpp"
 #include "h5_support.hpp"
+#include "test_support.hpp"
 #include "validation_support.hpp"
 
 using namespace mps2d;
@@ -163,4 +165,59 @@ TEST(TimeStepping, StepLandsOnTheTargetInEqualSteps) {
   EXPECT_EQ(sim.time(), 0.0025);
   // No target: the nominal step.
   EXPECT_EQ(sim.step().dt, 0.001);
+}
+
+namespace {
+// Still water (l0 = 0.01 m) with the seed's barge as an equation-of-motion
+// body launched sideways at 4 m/s: its hull particles (Role::Boundary and
+// Dummy) are the fastest particles of the scene at the first step, the water
+// is at rest.
+SceneDescription fastHullScene(const std::vector<std::string>& extra) {
+  const std::string text = mps2d::testing::readBytes(validation::dataPath("still_water.ini")) +
+                           "\n[body.barge]\nmodel = equation_of_motion\nx = 0.35\ny = 0.30\nwidth = 0.3\n"
+                           "height = 0.1\ndensity = 500\nvx = 4\n";
+  std::vector<std::string> sets{"time.end_time=0.002", "output.snapshot_interval=0", "output.stem=hull"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return parseScene(text, "still_water.ini + fast barge", sets);
+}
+}  // namespace
+
+// The Courant step counts the hull: dt = C l0 / u_max with u_max the hull's
+// 4 m/s, 0.2 * 0.01 / 4 = 5e-4 s at the first step (the water is at rest;
+// counting only fluid particles gave the largest step, 1e-3 s). Tolerance
+// 1e-12 relative (one division).
+TEST(TimeStepping, CourantStepCountsAMovingHull) {
+  auto d = fastHullScene({"time.adaptive=true", "time.courant=0.2", "time.dt=1e-3"});
+  const fs::path out = freshDir("hull_courant");
+  std::vector<double> nominal;
+  RunControl ctl;
+  ctl.on_step = [&](const Simulation&, const StepReport& r) { nominal.push_back(r.dt_nominal); };
+  const auto s = runScene(d, out, ctl);
+  ASSERT_TRUE(s.completed) << s.failure;
+  ASSERT_FALSE(nominal.empty());
+  EXPECT_NEAR(nominal.front(), 0.2 * 0.01 / 4.0, 1e-12 * 5e-4);
+  EXPECT_TRUE(s.courant_warning.empty()) << "the adaptive step obeys the condition: " << s.courant_warning;
+  fs::remove_all(out);
+}
+
+// A fixed step is not changed, but a run whose fastest particle crosses more
+// than time.courant l0 per step says so: dt = 1e-3 s with the hull at about
+// 4 m/s is 0.4 l0 per step, above C = 0.2 (the hull slows by well under
+// 10 % in two steps, so the largest is above 0.36; the water it strikes may
+// move faster still, measured 0.51 l0). Still water alone gives no warning.
+TEST(TimeStepping, FixedStepWarnsWhenTheCourantConditionIsExceeded) {
+  auto d = fastHullScene({"time.courant=0.2", "time.dt=1e-3"});
+  const fs::path out = freshDir("hull_fixed");
+  const auto s = runScene(d, out, RunControl{});
+  ASSERT_TRUE(s.completed) << s.failure;
+  std::printf("[measured] fixed step, fast hull: largest u_max dt / l0 = %.4f\n", s.fixed_step_courant);
+  EXPECT_GT(s.fixed_step_courant, 0.36);
+  EXPECT_NE(s.courant_warning.find("time.courant = 0.2"), std::string::npos) << s.courant_warning;
+  fs::remove_all(out);
+  auto still = readScene(validation::dataPath("still_water.ini"), {"time.end_time=0.01", "output.stem=sw"});
+  const auto q = runScene(still, out, RunControl{});
+  ASSERT_TRUE(q.completed) << q.failure;
+  EXPECT_TRUE(q.courant_warning.empty()) << q.courant_warning;
+  EXPECT_LT(q.fixed_step_courant, 0.2);
+  fs::remove_all(out);
 }
