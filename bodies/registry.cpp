@@ -27,6 +27,33 @@ void addParticles(RigidBody& body, BodyBuildContext& ctx, RoleAndDensity particl
   body.setParticles(std::move(idx));
 }
 
+/// Gives each dummy of an equation-of-motion body the ring particle it stands
+/// behind (Particles::boundary_of): the nearest one in the body frame, the
+/// lowest index on a tie (the scene's rule for tank dummies). The core's
+/// Neumann dummies are then dry (P = 0) behind a ring particle on the free
+/// surface, as behind a tank wall above the water line. Without it every
+/// dummy was wet, and one above the water line carried the hydrostatic
+/// extrapolation P_i + rho g (y_i - y_j) < 0 into eq 9's known term and the
+/// gradient's minimum pressure next to the hull. The body is rigid, so the
+/// pairing made here holds for the whole run.
+void pairDummiesWithRing(const RigidBody& body, Particles& p) {
+  const auto& q = body.referenceShape();
+  const auto& idx = body.particles();
+  std::vector<std::size_t> ring;
+  for (std::size_t k = 0; k < q.size(); ++k)
+    if (body.layer(k) == 0) ring.push_back(k);
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    if (body.layer(k) == 0) continue;
+    std::size_t best = ring.front();
+    double bd = (q[best] - q[k]).squaredNorm();
+    for (std::size_t r : ring) {
+      const double d = (q[r] - q[k]).squaredNorm();
+      if (d < bd - 1e-12 * bd || (d <= bd + 1e-12 * bd && idx[r] < idx[best])) bd = d, best = r;
+    }
+    p.boundary_of[idx[k]] = static_cast<std::int64_t>(idx[best]);
+  }
+}
+
 // ---- passive_solid (Koshizuka & Oka, eqs 18-23)
 
 void declarePassive(po::options_description&, const std::string&) {}
@@ -72,6 +99,7 @@ std::unique_ptr<FloatingBody> buildEquationOfMotion(const std::string& name, con
   addParticles(body, ctx, [&body, rho](std::size_t k) {
     return std::pair{body.layer(k) == 0 ? Role::Boundary : Role::Dummy, rho};
   });
+  pairDummiesWithRing(body, ctx.particles);
   const auto& vm = ctx.vm;
   auto integ = integrators::makeIntegrator(integrators::readIntegratorOptions(vm, ctx.src, integratorPrefix(prefix)));
   HullPressureSettings hull;

@@ -22,6 +22,7 @@
 #include "bodies/rigid_body.hpp"
 #include "bodies/rigid_math.hpp"
 #include "bodies/rigid_projection.hpp"
+#include "core/operators.hpp"
 #include "integrators/registry.hpp"
 
 namespace mb = mps2d::bodies;
@@ -374,6 +375,62 @@ TEST(Registry, ParticleRolesAndPlacement) {
   moored->body->appendSeries(row);
   EXPECT_EQ(row.size(), 12u);
   EXPECT_EQ(moored->body->seriesColumns().back(), "Rz");
+}
+
+// Every dummy of an equation-of-motion hull stands behind its nearest ring
+// particle (Particles::boundary_of), so the core's dry rule applies to it as
+// to a tank's dummies: with the ring particles above y = 0.30 on the free
+// surface (as eq 13 marks them above the water line), every dummy paired
+// with one of them carries P = 0, every other dummy the wall-condition
+// extrapolation. Checks: ring particles and the passive solid's particles
+// pair with nothing; a dummy of layer L pairs with a ring particle of the
+// same body at exactly L l0 (the nearest: a lattice point of layer L is L l0
+// from the ring and no closer), tolerance 1e-9 l0.
+TEST(Registry, HullDummiesStandBehindTheirNearestRingParticle) {
+  auto eom = build(barge("equation_of_motion"));
+  const auto& e = dynamic_cast<const mb::EquationOfMotionBody&>(*eom->body);
+  const auto& rb = e.body();
+  auto& p = eom->p;
+  std::size_t paired = 0;
+  for (std::size_t k = 0; k < rb.referenceShape().size(); ++k) {
+    const std::size_t i = rb.particles()[k];
+    if (rb.layer(k) == 0) {
+      EXPECT_EQ(p.boundary_of[i], -1) << "ring particle " << k;
+      continue;
+    }
+    ASSERT_GE(p.boundary_of[i], 0) << "dummy " << k << " has no ring particle";
+    const auto b = static_cast<std::size_t>(p.boundary_of[i]);
+    EXPECT_EQ(p.role[b], mps2d::Role::Boundary) << "dummy " << k;
+    EXPECT_EQ(p.group[b], p.group[i]) << "dummy " << k;
+    EXPECT_NEAR((p.pos[b] - p.pos[i]).norm(), static_cast<double>(rb.layer(k)) * kL0, 1e-9 * kL0) << "dummy " << k;
+    ++paired;
+  }
+  EXPECT_EQ(paired, 300u - (2u * (30 + 10) - 4));
+  auto ps = build(barge("passive_solid"));
+  for (std::size_t i = 0; i < ps->p.size(); ++i) EXPECT_EQ(ps->p.boundary_of[i], -1);
+
+  // The dry rule through the core's DummyPressure, seen from a fluid particle
+  // far below (P_i = 1000 Pa; the extrapolation is then positive everywhere).
+  for (std::size_t i = 0; i < p.size(); ++i) p.free_surface[i] = p.role[i] == mps2d::Role::Boundary && p.pos[i].y() > 0.30;
+  const std::size_t f = p.add(mps2d::Kind::Fluid, mps2d::Role::Fluid, Vec2(0.35, 0.0), Vec2::Zero(), kRho, -1);
+  p.pressure[f] = 1000.0;
+  const mps2d::DummyPressure dp{true, Vec2(0, -kG)};
+  std::size_t dry = 0, wet = 0;
+  for (std::size_t i = 0; i < f; ++i) {
+    if (p.role[i] != mps2d::Role::Dummy) continue;
+    const bool above = p.pos[static_cast<std::size_t>(p.boundary_of[i])].y() > 0.30;
+    EXPECT_EQ(dp.dry(p, i), above) << "dummy " << i;
+    if (above) {
+      EXPECT_EQ(dp.pressureOf(p, f, i), 0.0) << "dummy " << i;
+      ++dry;
+    } else {
+      EXPECT_NEAR(dp.pressureOf(p, f, i), 1000.0 - kRho * kG * p.pos[i].y(), 1e-9) << "dummy " << i;
+      ++wet;
+    }
+  }
+  report("hull dummies dry / wet with the ring above y = 0.30 on the surface", double(dry) / double(wet));
+  EXPECT_GT(dry, 0u);
+  EXPECT_GT(wet, 0u);
 }
 
 // ------------------------------------------- hull pressure integral, eqs 16-17
