@@ -76,6 +76,9 @@ void declareSolver(po::options_description& d) {
                     "cg_amg: rebuild the hierarchy early when a solve takes this many times the iterations of its "
                     "first solve");
   addOption<bool>(d, "solver", "clip_negative_pressure", true, "", "set negative pressures to zero after the solve");
+  addOption<bool>(d, "solver", "clip_negative_dummy_pressure", false, "",
+                  "the pressure gradient (eq 4) sees wet dummies' extrapolated pressure clipped at zero "
+                  "(eq 9 keeps the linear extrapolation)");
   addOption<bool>(d, "solver", "collision", true, "", "Koshizuka's collision model against clustering");
   addOption<double>(d, "solver", "collision_distance", 0.8, "l0", "collision distance alpha l0");
   addOption<double>(d, "solver", "collision_restitution", 0.2, "", "restitution coefficient e of collisions");
@@ -333,6 +336,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   s.pressure.cg_tolerance = getInRange<double>(vm, src, "solver", "cg_tolerance", 1e-16, 1e-1);
   s.pressure.cg_max_iterations = getInRange<int>(vm, src, "solver", "cg_max_iterations", 1, 10000000);
   s.pressure.clip_negative = getOption<bool>(vm, "solver", "clip_negative_pressure");
+  s.clip_dummy_pressure = getOption<bool>(vm, "solver", "clip_negative_dummy_pressure");
   s.pressure.linear_solver = getChoice(vm, src, "solver", "linear_solver", pressureSolverChoices());
   s.pressure.auto_amg_unknowns =
       static_cast<std::size_t>(getInRange<int>(vm, src, "solver", "auto_amg_unknowns", 0, 2000000000));

@@ -2,6 +2,7 @@
 // MPS particle-interaction models as free functions over structure-of-arrays
 // data (seed sections 2.2-2.4). The loops (and their threading) live in
 // operators.cpp; the per-pair algebra is in these inline helpers.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -28,20 +29,35 @@ inline bool carriesPressure(Role r) { return r != Role::Dummy; }
 ///             an exact solution next to walls, which the cut stencils are not.
 ///             A dummy behind a wall particle that is on the free surface
 ///             (above the water line) is dry: P_j = 0, like the surface.
+///             With clip_negative (solver.clip_negative_dummy_pressure) the
+///             gradient (eq 4) sees a wet dummy's pressure clipped like the
+///             solved ones, P_j = max(0, P_i + rho_i (g - a_j).(r_j - r_i)):
+///             a dummy above the water line behind a wet wall particle,
+///             seen from a particle below it, extrapolates to P_j < 0 and
+///             lowers that particle's minimum pressure. Eq 9 keeps the
+///             linear extrapolation: the clip depends on the unknown P_i
+///             there, and taking the previous step's P_i instead (the
+///             linearisation that keeps the matrix as it is) broke the first
+///             step from rest (every P_i = 0: each dummy above its fluid
+///             particle read as dry, a hydrostatic error of 5 rho g l0,
+///             test_pressure HydrostaticFirstStepFromRest).
 struct DummyPressure {
   bool neumann = true;
   Vec2 gravity{0.0, -9.81};
+  bool clip_negative = false;
   bool dry(const Particles& p, std::size_t j) const {
     const auto b = p.boundary_of[j];
     return b >= 0 && p.free_surface[static_cast<std::size_t>(b)];
   }
-  /// P_j - P_i for a wet dummy j.
+  /// P_j - P_i for a wet dummy j (eq 9's known term; not clipped).
   double differenceFrom(const Particles& p, std::size_t i, std::size_t j) const {
     return p.density[i] * (gravity - p.acc[j]).dot(p.pos[j] - p.pos[i]);
   }
-  /// P_j as particle i sees it.
+  /// P_j as particle i sees it (the gradient, eq 4).
   double pressureOf(const Particles& p, std::size_t i, std::size_t j) const {
-    return dry(p, j) ? 0.0 : p.pressure[i] + differenceFrom(p, i, j);
+    if (dry(p, j)) return 0.0;
+    const double v = p.pressure[i] + differenceFrom(p, i, j);
+    return clip_negative ? std::max(0.0, v) : v;
   }
 };
 

@@ -66,6 +66,7 @@ struct SimulationSettings {
   double re_n = 2.1;       ///< number density / gradient radius, in l0
   double re_lap = 3.1;     ///< Laplacian radius, in l0
   bool neumann_dummies = true;  ///< dummy pressure by the wall condition (see DummyPressure)
+  bool clip_dummy_pressure = false;  ///< the gradient sees max(0, P_j) of wet dummies (DummyPressure)
   double beta = 0.97;      ///< eq 13
   double surface_count_ratio = 0.0;  ///< auxiliary neighbour-count criterion (0: eq 13 alone)
   PressureSettings pressure;
@@ -148,7 +149,7 @@ class Simulation {
   EnergyBudget energyBudget() const;
   void checkHealth(StepReport& r, const EnergyBudget& before) const;
   double movingBoundaryWork(double dt) const;
-  DummyPressure dummyPressure() const { return {s_.neumann_dummies, s_.gravity}; }
+  DummyPressure dummyPressure() const { return {s_.neumann_dummies, s_.gravity, s_.clip_dummy_pressure}; }
 
   SimulationSettings s_;
   Particles p_;

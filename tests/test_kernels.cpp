@@ -218,6 +218,43 @@ TEST(MinPressureGradientStencil, DryDummyCarriesZeroPressure) {
   EXPECT_NEAR(grad[i].y(), 0.0, 1e-12 * std::abs(expected));
 }
 
+// A wet dummy above a particle extrapolates below zero: fluid i at 0
+// (P = 10 Pa), fluid k at (-l0, 0) (P = 10), dummy j at (0, l0):
+// P_j = 10 - rho g l0 = -88.1 Pa. With clip_negative the gradient sees
+// P_j = 0, so P_min = 0 instead of -88.1 and
+//   grad_i = (d/n0) (10 - P_min) w(l0) (-l0)/l0^2 e_x   (j contributes
+//   (P_j - P_min) = 0 in both cases);
+// a dummy below a particle (positive extrapolation) is the same either way.
+// Tolerance 1e-12 relative.
+TEST(MinPressureGradientStencil, ClippedDummyPressureIsNeverNegative) {
+  Particles p;
+  const auto j = p.add(Kind::Dummy, Role::Dummy, Vec2(0, kL0), Vec2::Zero(), kRho, 0);
+  const auto below = p.add(Kind::Dummy, Role::Dummy, Vec2(0.5, 0.5 - kL0), Vec2::Zero(), kRho, 0);
+  const auto i = p.add(Kind::Fluid, Role::Fluid, Vec2(0, 0), Vec2::Zero(), kRho, -1);
+  const auto k = p.add(Kind::Fluid, Role::Fluid, Vec2(-kL0, 0), Vec2::Zero(), kRho, -1);
+  const auto far = p.add(Kind::Fluid, Role::Fluid, Vec2(0.5, 0.5), Vec2::Zero(), kRho, -1);
+  p.pressure[i] = p.pressure[k] = p.pressure[far] = 10.0;
+  const DummyPressure plain{true, Vec2(0, -kG)}, clipped{true, Vec2(0, -kG), true};
+  const double wet = 10.0 - kRho * kG * kL0;
+  EXPECT_NEAR(plain.pressureOf(p, i, j), wet, 1e-12);
+  EXPECT_EQ(clipped.pressureOf(p, i, j), 0.0);
+  EXPECT_NEAR(clipped.pressureOf(p, far, below), 10.0 + kRho * kG * kL0, 1e-12);
+  EXPECT_EQ(clipped.pressureOf(p, far, below), plain.pressureOf(p, far, below));
+  // Eq 9's known term is the linear extrapolation either way.
+  EXPECT_EQ(clipped.differenceFrom(p, i, j), plain.differenceFrom(p, i, j));
+  const auto kc = latticeConstants(KernelType::Linear, kL0, 2.1 * kL0, 3.1 * kL0);
+  const auto nb = neighbours(p, 3.3 * kL0);
+  std::vector<Vec2> grad;
+  const double w = (2.1 - 1.0) / 2.1;
+  pressureGradient(p, nb, kc, Role::Fluid, plain, grad);
+  const double unclipped = -2.0 / kc.n0 * (10.0 - wet) * w / kL0;
+  EXPECT_NEAR(grad[i].x(), unclipped, 1e-12 * std::abs(unclipped));
+  pressureGradient(p, nb, kc, Role::Fluid, clipped, grad);
+  const double expected = -2.0 / kc.n0 * 10.0 * w / kL0;
+  EXPECT_NEAR(grad[i].x(), expected, 1e-12 * std::abs(expected));
+  EXPECT_NEAR(grad[i].y(), 0.0, 1e-12 * std::abs(expected));
+}
+
 // ---------------------------------------------------------------------------
 // Velocity divergence (d/n0) sum (u_j - u_i).(r_j - r_i)/r^2 w.
 
