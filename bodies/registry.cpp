@@ -73,6 +73,9 @@ void declareEquationOfMotion(po::options_description& d, const std::string& pref
   addOption<std::string>(d, prefix, "hull_pressure", "face", "",
                          "where eqs 16-17 take the pressure: particle (as written, l0/2 inside the hull) or face "
                          "(carried to the hull face by dP/dn = rho g.n)");
+  addOption<double>(d, prefix, "acceleration_filter", RigidBody::kAccelerationFilter, "s",
+                    "time constant of the first-order low-pass on the rigid acceleration fed to the dummies' "
+                    "wall condition dP/dn = rho (g - a).n (0: unfiltered)");
   integrators::declareIntegratorOptions(d, integratorPrefix(prefix));
 }
 
@@ -85,6 +88,7 @@ void validateEquationOfMotion(const po::variables_map& vm, const OptionSource& s
       badValue(src, joinKey(prefix, k), v, "an equation_of_motion body must be at least 2 l0 thick");
   }
   getChoice(vm, src, prefix, "hull_pressure", hullPressureNames());
+  getInRange(vm, src, prefix, "acceleration_filter", 0.0, 1.0);
   integrators::readIntegratorOptions(vm, src, integratorPrefix(prefix));
 }
 
@@ -96,6 +100,7 @@ std::unique_ptr<FloatingBody> buildEquationOfMotion(const std::string& name, con
   // the core's dummies a ring particle stands for the fluid at the hull, as
   // a tank wall particle does.
   const double rho = ctx.fluid_density;
+  body.setAccelerationFilter(getOption<double>(ctx.vm, prefix, "acceleration_filter"));
   addParticles(body, ctx, [&body, rho](std::size_t k) {
     return std::pair{body.layer(k) == 0 ? Role::Boundary : Role::Dummy, rho};
   });

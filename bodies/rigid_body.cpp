@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 
 #include "bodies/rigid_math.hpp"
@@ -58,7 +59,7 @@ Vec2 RigidBody::velocityAt(const RigidState& s, const Vec2& x) {
 
 void RigidBody::place(Particles& p, double dt) {
   if (dt > 0.0) {
-    const double f = dt / (kAccelerationFilter + dt);
+    const double f = dt / (tau_ + dt);
     accel_filtered_ += f * (Vec2((state_.velocity - state0_.velocity) / dt) - accel_filtered_);
     alpha_filtered_ += f * ((state_.angular_velocity - state0_.angular_velocity) / dt - alpha_filtered_);
   }
@@ -72,6 +73,23 @@ void RigidBody::place(Particles& p, double dt) {
     p.vel[i] = velocityAt(state_, p.pos[i]);
     p.acc[i] = a + rotationVelocity(alpha, q) - w2 * q;
   }
+}
+
+void RigidBody::setAccelerationFilter(double tau) {
+  if (!(tau >= 0.0) || !std::isfinite(tau))
+    throw std::invalid_argument("RigidBody: the acceleration filter's time constant must be >= 0");
+  tau_ = tau;
+}
+
+double RigidBody::phaseLagDegrees(double tau, double period, double dt) {
+  // Transfer function of x_n -> y_n, y_n = y_{n-1} + f (x_n - y_{n-1}) at
+  // z = exp(i w dt): H = f / (1 - (1 - f) z^-1); the step difference adds
+  // w dt/2 (it is the mean acceleration over [t - dt, t]).
+  const double kPi = 3.14159265358979323846;
+  const double w = 2.0 * kPi / period, f = dt / (tau + dt);
+  const std::complex<double> zinv = std::polar(1.0, -w * dt);
+  const std::complex<double> H = f / (1.0 - (1.0 - f) * zinv);
+  return (-std::arg(H) + 0.5 * w * dt) * 180.0 / kPi;
 }
 
 namespace {

@@ -77,13 +77,24 @@ class RigidBody {
   /// acc_k = a + alpha k x q - omega^2 q, q = pos_k - c, that the core's wall
   /// condition for dummies (dP/dn = rho (g - a).n) needs; dt = 0 writes zero.
   /// a and alpha are the step's (v - v0)/dt and (omega - omega0)/dt passed
-  /// through a first-order low-pass of time constant kAccelerationFilter:
+  /// through a first-order low-pass of time constant tau
+  /// (accelerationFilter(), default kAccelerationFilter; 0: unfiltered):
   /// the raw step-to-step value is dominated by the MPS pressure noise, and
   /// fed back through the dummies it biased the floating equilibrium (a
-  /// barge floated 0.14 l0 high); 0.02 s is 1/35 of the barge's heave and roll
-  /// periods (0.7 s), so the physical acceleration passes.
+  /// barge floated 0.14 l0 high). The filter lags a motion of period T by
+  /// atan(2 pi tau/T) plus dt/2 of the step difference (phaseLagDegrees).
   void place(Particles& p, double dt = 0.0);
-  static constexpr double kAccelerationFilter = 0.02;  ///< [s]
+  /// 0.01 s: lags 5.4 deg at the barge's heave and roll period (0.7 s),
+  /// 3.8 deg at the tank's 1 s; 0.02 s lagged 10.4 and 7.3 deg (issue 10).
+  static constexpr double kAccelerationFilter = 0.01;  ///< [s]
+  double accelerationFilter() const { return tau_; }
+  /// tau >= 0 [s]; throws std::invalid_argument otherwise.
+  void setAccelerationFilter(double tau);
+  /// Phase lag [deg] of the acceleration place() writes behind the true
+  /// acceleration of a sinusoidal motion of period T sampled every dt: the
+  /// step difference (centred at t - dt/2) and the discrete low-pass
+  /// y += f (x - y), f = dt/(tau + dt).
+  static double phaseLagDegrees(double tau, double period, double dt);
 
   /// Checkpoints: appends state, state0 and the low-pass-filtered
   /// acceleration (kStateSize doubles); restoreState reads them back from
@@ -100,6 +111,7 @@ class RigidBody {
   std::vector<Vec2> q_ref_;
   double mass_, inertia_, lattice_inertia_, sum_q2_;
   RigidState state_, state0_;
+  double tau_ = kAccelerationFilter;
   Vec2 accel_filtered_{0, 0};
   double alpha_filtered_ = 0.0;
   std::vector<std::size_t> index_;

@@ -277,6 +277,50 @@ TEST(RigidBody, PlaceWritesRigidAcceleration) {
     EXPECT_NEAR((spin->p.acc[i] + 4.0 * (spin->p.pos[i] - c)).norm(), 0.0, 1e-9);
 }
 
+// The low-pass on the rigid acceleration (RigidBody::place) lags a heave
+// v = A sin(w t) of the barge's natural period, T = 0.7 s, by
+// phaseLagDegrees: measured by least squares of the written a_y on
+// cos(w t) and sin(w t) over the last two of ten periods (transient
+// exp(-t/tau) long gone; 700 steps a period, so the two are orthogonal);
+// tolerance 0.01 deg (the fit is exact up to round-off; a wrong factor in
+// the filter moves the lag by degrees). The default time constant must lag
+// by less than 6 deg at T = 0.7 s: the earlier 0.02 s lagged 10.4 deg.
+TEST(RigidBody, AccelerationFilterPhaseLag) {
+  const double T = 0.7, w = 2 * kPi / T, dt = 1e-3, A = 0.01;
+  for (const double tau : {0.0, 0.005, 0.01, 0.02}) {
+    mb::RectangleSpec spec;
+    spec.centre = Vec2(0.35, 0.3);
+    spec.width = 0.3;
+    spec.height = 0.1;
+    spec.density = 500;
+    mb::RigidBody rb(spec, kL0);
+    rb.setAccelerationFilter(tau);
+    mps2d::Particles p;
+    std::vector<std::size_t> idx;
+    for (std::size_t k = 0; k < rb.referenceShape().size(); ++k)
+      idx.push_back(p.add(mps2d::Kind::Body, mps2d::Role::Dummy, rb.positionOf(k, rb.state()), Vec2::Zero(), kRho, 0));
+    rb.setParticles(idx);
+    const int per = 700, n = 10 * per;
+    double cc = 0, cs = 0;
+    for (int s = 1; s <= n; ++s) {
+      rb.newStep();
+      const double t = s * dt;
+      rb.state().velocity = Vec2(0, A * std::sin(w * t));
+      rb.place(p, dt);
+      if (s > n - 2 * per) {
+        cc += p.acc[idx[0]].y() * std::cos(w * t);
+        cs += p.acc[idx[0]].y() * std::sin(w * t);
+      }
+    }
+    const double lag = std::atan2(cs, cc) * 180 / kPi;
+    report("acceleration filter tau = " + std::to_string(tau) + " s: phase lag at T = 0.7 s [deg]", lag);
+    EXPECT_NEAR(lag, mb::RigidBody::phaseLagDegrees(tau, T, dt), 0.01) << "tau = " << tau;
+  }
+  EXPECT_LT(mb::RigidBody::phaseLagDegrees(mb::RigidBody::kAccelerationFilter, 0.7, 1e-3), 6.0);
+  EXPECT_THROW(mb::RigidBody(mb::RectangleSpec{Vec2(0, 0), 0.1, 0.1, 0, 500}, kL0).setAccelerationFilter(-1),
+               std::invalid_argument);
+}
+
 // Mass and moment of inertia measured on the body as the registry builds it
 // (its particles in the scene, at their world positions), against the
 // analytic rectangle: m = rho_b W H and I_zz = m (W^2 + H^2)/12 about the
@@ -909,6 +953,8 @@ TEST(Registry, BadValuesNameKeyAndValue) {
                  "body.b.integrator.scheme", "euler");
   expectBadValue(body("equation_of_motion", "0.3", "0.1", "500", "integrator.rtol = 0\n"), "body.b.integrator.rtol",
                  "0");
+  expectBadValue(body("equation_of_motion", "0.3", "0.1", "500", "acceleration_filter = -0.01\n"),
+                 "body.b.acceleration_filter", "-0.01");
 }
 
 // An integrator key is only valid where the model has an integrator.
