@@ -27,6 +27,33 @@ void addParticles(RigidBody& body, BodyBuildContext& ctx, RoleAndDensity particl
   body.setParticles(std::move(idx));
 }
 
+/// Gives each dummy of an equation-of-motion body the ring particle it stands
+/// behind (Particles::boundary_of): the nearest one in the body frame, the
+/// lowest index on a tie (the scene's rule for tank dummies). The core's
+/// Neumann dummies are then dry (P = 0) behind a ring particle on the free
+/// surface, as behind a tank wall above the water line. Without it every
+/// dummy was wet, and one above the water line carried the hydrostatic
+/// extrapolation P_i + rho g (y_i - y_j) < 0 into eq 9's known term and the
+/// gradient's minimum pressure next to the hull. The body is rigid, so the
+/// pairing made here holds for the whole run.
+void pairDummiesWithRing(const RigidBody& body, Particles& p) {
+  const auto& q = body.referenceShape();
+  const auto& idx = body.particles();
+  std::vector<std::size_t> ring;
+  for (std::size_t k = 0; k < q.size(); ++k)
+    if (body.layer(k) == 0) ring.push_back(k);
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    if (body.layer(k) == 0) continue;
+    std::size_t best = ring.front();
+    double bd = (q[best] - q[k]).squaredNorm();
+    for (std::size_t r : ring) {
+      const double d = (q[r] - q[k]).squaredNorm();
+      if (d < bd - 1e-12 * bd || (d <= bd + 1e-12 * bd && idx[r] < idx[best])) bd = d, best = r;
+    }
+    p.boundary_of[idx[k]] = static_cast<std::int64_t>(idx[best]);
+  }
+}
+
 // ---- passive_solid (Koshizuka & Oka, eqs 18-23)
 
 void declarePassive(po::options_description&, const std::string&) {}
@@ -46,6 +73,9 @@ void declareEquationOfMotion(po::options_description& d, const std::string& pref
   addOption<std::string>(d, prefix, "hull_pressure", "face", "",
                          "where eqs 16-17 take the pressure: particle (as written, l0/2 inside the hull) or face "
                          "(carried to the hull face by dP/dn = rho g.n)");
+  addOption<double>(d, prefix, "acceleration_filter", RigidBody::kAccelerationFilter, "s",
+                    "time constant of the first-order low-pass on the rigid acceleration fed to the dummies' "
+                    "wall condition dP/dn = rho (g - a).n (0: unfiltered)");
   integrators::declareIntegratorOptions(d, integratorPrefix(prefix));
 }
 
@@ -58,6 +88,7 @@ void validateEquationOfMotion(const po::variables_map& vm, const OptionSource& s
       badValue(src, joinKey(prefix, k), v, "an equation_of_motion body must be at least 2 l0 thick");
   }
   getChoice(vm, src, prefix, "hull_pressure", hullPressureNames());
+  getInRange(vm, src, prefix, "acceleration_filter", 0.0, 1.0);
   integrators::readIntegratorOptions(vm, src, integratorPrefix(prefix));
 }
 
@@ -69,9 +100,11 @@ std::unique_ptr<FloatingBody> buildEquationOfMotion(const std::string& name, con
   // the core's dummies a ring particle stands for the fluid at the hull, as
   // a tank wall particle does.
   const double rho = ctx.fluid_density;
+  body.setAccelerationFilter(getOption<double>(ctx.vm, prefix, "acceleration_filter"));
   addParticles(body, ctx, [&body, rho](std::size_t k) {
     return std::pair{body.layer(k) == 0 ? Role::Boundary : Role::Dummy, rho};
   });
+  pairDummiesWithRing(body, ctx.particles);
   const auto& vm = ctx.vm;
   auto integ = integrators::makeIntegrator(integrators::readIntegratorOptions(vm, ctx.src, integratorPrefix(prefix)));
   HullPressureSettings hull;

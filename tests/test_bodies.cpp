@@ -22,6 +22,7 @@
 #include "bodies/rigid_body.hpp"
 #include "bodies/rigid_math.hpp"
 #include "bodies/rigid_projection.hpp"
+#include "core/operators.hpp"
 #include "integrators/registry.hpp"
 
 namespace mb = mps2d::bodies;
@@ -276,6 +277,50 @@ TEST(RigidBody, PlaceWritesRigidAcceleration) {
     EXPECT_NEAR((spin->p.acc[i] + 4.0 * (spin->p.pos[i] - c)).norm(), 0.0, 1e-9);
 }
 
+// The low-pass on the rigid acceleration (RigidBody::place) lags a heave
+// v = A sin(w t) of the barge's natural period, T = 0.7 s, by
+// phaseLagDegrees: measured by least squares of the written a_y on
+// cos(w t) and sin(w t) over the last two of ten periods (transient
+// exp(-t/tau) long gone; 700 steps a period, so the two are orthogonal);
+// tolerance 0.01 deg (the fit is exact up to round-off; a wrong factor in
+// the filter moves the lag by degrees). The default time constant must lag
+// by less than 6 deg at T = 0.7 s: the earlier 0.02 s lagged 10.4 deg.
+TEST(RigidBody, AccelerationFilterPhaseLag) {
+  const double T = 0.7, w = 2 * kPi / T, dt = 1e-3, A = 0.01;
+  for (const double tau : {0.0, 0.005, 0.01, 0.02}) {
+    mb::RectangleSpec spec;
+    spec.centre = Vec2(0.35, 0.3);
+    spec.width = 0.3;
+    spec.height = 0.1;
+    spec.density = 500;
+    mb::RigidBody rb(spec, kL0);
+    rb.setAccelerationFilter(tau);
+    mps2d::Particles p;
+    std::vector<std::size_t> idx;
+    for (std::size_t k = 0; k < rb.referenceShape().size(); ++k)
+      idx.push_back(p.add(mps2d::Kind::Body, mps2d::Role::Dummy, rb.positionOf(k, rb.state()), Vec2::Zero(), kRho, 0));
+    rb.setParticles(idx);
+    const int per = 700, n = 10 * per;
+    double cc = 0, cs = 0;
+    for (int s = 1; s <= n; ++s) {
+      rb.newStep();
+      const double t = s * dt;
+      rb.state().velocity = Vec2(0, A * std::sin(w * t));
+      rb.place(p, dt);
+      if (s > n - 2 * per) {
+        cc += p.acc[idx[0]].y() * std::cos(w * t);
+        cs += p.acc[idx[0]].y() * std::sin(w * t);
+      }
+    }
+    const double lag = std::atan2(cs, cc) * 180 / kPi;
+    report("acceleration filter tau = " + std::to_string(tau) + " s: phase lag at T = 0.7 s [deg]", lag);
+    EXPECT_NEAR(lag, mb::RigidBody::phaseLagDegrees(tau, T, dt), 0.01) << "tau = " << tau;
+  }
+  EXPECT_LT(mb::RigidBody::phaseLagDegrees(mb::RigidBody::kAccelerationFilter, 0.7, 1e-3), 6.0);
+  EXPECT_THROW(mb::RigidBody(mb::RectangleSpec{Vec2(0, 0), 0.1, 0.1, 0, 500}, kL0).setAccelerationFilter(-1),
+               std::invalid_argument);
+}
+
 // Mass and moment of inertia measured on the body as the registry builds it
 // (its particles in the scene, at their world positions), against the
 // analytic rectangle: m = rho_b W H and I_zz = m (W^2 + H^2)/12 about the
@@ -374,6 +419,62 @@ TEST(Registry, ParticleRolesAndPlacement) {
   moored->body->appendSeries(row);
   EXPECT_EQ(row.size(), 12u);
   EXPECT_EQ(moored->body->seriesColumns().back(), "Rz");
+}
+
+// Every dummy of an equation-of-motion hull stands behind its nearest ring
+// particle (Particles::boundary_of), so the core's dry rule applies to it as
+// to a tank's dummies: with the ring particles above y = 0.30 on the free
+// surface (as eq 13 marks them above the water line), every dummy paired
+// with one of them carries P = 0, every other dummy the wall-condition
+// extrapolation. Checks: ring particles and the passive solid's particles
+// pair with nothing; a dummy of layer L pairs with a ring particle of the
+// same body at exactly L l0 (the nearest: a lattice point of layer L is L l0
+// from the ring and no closer), tolerance 1e-9 l0.
+TEST(Registry, HullDummiesStandBehindTheirNearestRingParticle) {
+  auto eom = build(barge("equation_of_motion"));
+  const auto& e = dynamic_cast<const mb::EquationOfMotionBody&>(*eom->body);
+  const auto& rb = e.body();
+  auto& p = eom->p;
+  std::size_t paired = 0;
+  for (std::size_t k = 0; k < rb.referenceShape().size(); ++k) {
+    const std::size_t i = rb.particles()[k];
+    if (rb.layer(k) == 0) {
+      EXPECT_EQ(p.boundary_of[i], -1) << "ring particle " << k;
+      continue;
+    }
+    ASSERT_GE(p.boundary_of[i], 0) << "dummy " << k << " has no ring particle";
+    const auto b = static_cast<std::size_t>(p.boundary_of[i]);
+    EXPECT_EQ(p.role[b], mps2d::Role::Boundary) << "dummy " << k;
+    EXPECT_EQ(p.group[b], p.group[i]) << "dummy " << k;
+    EXPECT_NEAR((p.pos[b] - p.pos[i]).norm(), static_cast<double>(rb.layer(k)) * kL0, 1e-9 * kL0) << "dummy " << k;
+    ++paired;
+  }
+  EXPECT_EQ(paired, 300u - (2u * (30 + 10) - 4));
+  auto ps = build(barge("passive_solid"));
+  for (std::size_t i = 0; i < ps->p.size(); ++i) EXPECT_EQ(ps->p.boundary_of[i], -1);
+
+  // The dry rule through the core's DummyPressure, seen from a fluid particle
+  // far below (P_i = 1000 Pa; the extrapolation is then positive everywhere).
+  for (std::size_t i = 0; i < p.size(); ++i) p.free_surface[i] = p.role[i] == mps2d::Role::Boundary && p.pos[i].y() > 0.30;
+  const std::size_t f = p.add(mps2d::Kind::Fluid, mps2d::Role::Fluid, Vec2(0.35, 0.0), Vec2::Zero(), kRho, -1);
+  p.pressure[f] = 1000.0;
+  const mps2d::DummyPressure dp{true, Vec2(0, -kG)};
+  std::size_t dry = 0, wet = 0;
+  for (std::size_t i = 0; i < f; ++i) {
+    if (p.role[i] != mps2d::Role::Dummy) continue;
+    const bool above = p.pos[static_cast<std::size_t>(p.boundary_of[i])].y() > 0.30;
+    EXPECT_EQ(dp.dry(p, i), above) << "dummy " << i;
+    if (above) {
+      EXPECT_EQ(dp.pressureOf(p, f, i), 0.0) << "dummy " << i;
+      ++dry;
+    } else {
+      EXPECT_NEAR(dp.pressureOf(p, f, i), 1000.0 - kRho * kG * p.pos[i].y(), 1e-9) << "dummy " << i;
+      ++wet;
+    }
+  }
+  report("hull dummies dry / wet with the ring above y = 0.30 on the surface", double(dry) / double(wet));
+  EXPECT_GT(dry, 0u);
+  EXPECT_GT(wet, 0u);
 }
 
 // ------------------------------------------- hull pressure integral, eqs 16-17
@@ -852,6 +953,8 @@ TEST(Registry, BadValuesNameKeyAndValue) {
                  "body.b.integrator.scheme", "euler");
   expectBadValue(body("equation_of_motion", "0.3", "0.1", "500", "integrator.rtol = 0\n"), "body.b.integrator.rtol",
                  "0");
+  expectBadValue(body("equation_of_motion", "0.3", "0.1", "500", "acceleration_filter = -0.01\n"),
+                 "body.b.acceleration_filter", "-0.01");
 }
 
 // An integrator key is only valid where the model has an integrator.
