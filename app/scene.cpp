@@ -22,11 +22,15 @@ namespace mps2d {
 namespace {
 
 // ---- Component option declarations: each component owns its keys. ----
+// Defaults of the keys that set a SimulationSettings field are that field's
+// default (core/simulation.hpp), so a scene and the library used directly
+// run the same method; test_scene checks the two agree.
 
 void declareDomain(po::options_description& d) {
+  const SimulationSettings def{};
   addRequired<double>(d, "domain", "l0", "m", "initial particle spacing");
-  addOption<double>(d, "domain", "gravity_x", 0.0, "m/s^2", "gravity, x component");
-  addOption<double>(d, "domain", "gravity_y", -9.81, "m/s^2", "gravity, y component");
+  addOption<double>(d, "domain", "gravity_x", def.gravity.x(), "m/s^2", "gravity, x component");
+  addOption<double>(d, "domain", "gravity_y", def.gravity.y(), "m/s^2", "gravity, y component");
   addOption<double>(d, "domain", "escape_margin", 0.5, "m",
                     "a fluid particle this far outside the initial bounding box of all particles stops the run");
   addOption<double>(d, "domain", "clearance", 0.9, "l0",
@@ -38,68 +42,72 @@ void declareDomain(po::options_description& d) {
 
 void declareFluid(po::options_description& d) {
   addOption<double>(d, "fluid", "density", 1000.0, "kg/m^3", "density of the water, rho of eq 2");
-  addOption<double>(d, "fluid", "viscosity", 1e-6, "m^2/s", "kinematic viscosity nu of eq 2; 0 drops the term");
+  addOption<double>(d, "fluid", "viscosity", SimulationSettings{}.viscosity, "m^2/s", "kinematic viscosity nu of eq 2; 0 drops the term");
 }
 
 void declareSolver(po::options_description& d) {
-  addOption<std::string>(d, "solver", "kernel", "linear", "",
+  const SimulationSettings def{};
+  const PressureSettings& pr = def.pressure;
+  addOption<std::string>(d, "solver", "kernel", kernelName(def.kernel), "",
                          "weight function: linear (eq 3, (re-r)/re) or koshizuka (re/r-1)");
-  addOption<double>(d, "solver", "re_number_density", 3.1, "l0",
+  addOption<double>(d, "solver", "re_number_density", def.re_n, "l0",
                     "kernel radius of eqs 4, 5 and 13 (the seed's 2.1 is noisier in still water: see README)");
-  addOption<double>(d, "solver", "re_laplacian", 3.1, "l0", "kernel radius of eq 6 (pressure equation, viscosity)");
-  addOption<double>(d, "solver", "beta", 0.97, "", "free-surface threshold of eq 13: n* < beta n0");
-  addOption<std::string>(d, "solver", "dummy_pressure", "neumann", "",
+  addOption<double>(d, "solver", "re_laplacian", def.re_lap, "l0", "kernel radius of eq 6 (pressure equation, viscosity)");
+  addOption<double>(d, "solver", "beta", def.beta, "", "free-surface threshold of eq 13: n* < beta n0");
+  addOption<std::string>(d, "solver", "dummy_pressure", def.neumann_dummies ? "neumann" : "none", "",
                          "dummies in eqs 4 and 9: neumann (P extrapolated by dP/dn = rho (g - a).n) or none "
                          "(Koshizuka's original: number density only)");
-  addOption<double>(d, "solver", "surface_count_ratio", 0.0, "",
+  addOption<double>(d, "solver", "surface_count_ratio", def.surface_count_ratio, "",
                     "auxiliary free-surface test (Lee et al. 2011): eq 13 particles also need fewer than this "
                     "times N0 neighbours; 0 uses eq 13 alone");
-  addOption<std::string>(d, "solver", "source", "tanaka_masunaga", "",
+  addOption<std::string>(d, "solver", "source", sourceTermName(pr.source), "",
                          "pressure-equation source: standard (eq 9) or tanaka_masunaga (mixed divergence + density)");
-  addOption<double>(d, "solver", "relaxation", 1.0, "",
+  addOption<double>(d, "solver", "relaxation", pr.relaxation, "",
                     "factor on the standard source (1: eq 9 as written; Koshizuka's reference code uses 0.2)");
-  addOption<double>(d, "solver", "gamma", 0.01, "", "weight of the density term in the tanaka_masunaga source");
-  addOption<double>(d, "solver", "compressibility", 0.0, "1/Pa",
+  addOption<double>(d, "solver", "gamma", pr.gamma, "", "weight of the density term in the tanaka_masunaga source");
+  addOption<double>(d, "solver", "compressibility", pr.compressibility, "1/Pa",
                     "alpha of Ikeda et al. (2001): adds -(rho alpha/dt^2) P to eq 9; 0 is incompressible");
-  addOption<double>(d, "solver", "cg_tolerance", 1e-8, "", "relative residual at which CG stops");
-  addOption<int>(d, "solver", "cg_max_iterations", 2000, "", "CG iteration limit; not converging stops the run");
-  addOption<std::string>(d, "solver", "linear_solver", "auto", "",
+  addOption<double>(d, "solver", "cg_tolerance", pr.cg_tolerance, "", "relative residual at which CG stops");
+  addOption<int>(d, "solver", "cg_max_iterations", pr.cg_max_iterations, "", "CG iteration limit; not converging stops the run");
+  addOption<std::string>(d, "solver", "linear_solver", pr.linear_solver, "",
                          "pressure solve: auto (cg_amg from solver.auto_amg_unknowns unknowns, else cg_jacobi; picked "
                          "at the first step), cg_jacobi, cg_ichol (incomplete Cholesky), cg_amg (hypre BoomerAMG) or "
                          "cholmod (sparse direct); all stop at cg_tolerance");
-  addOption<int>(d, "solver", "auto_amg_unknowns", 4000, "",
+  addOption<int>(d, "solver", "auto_amg_unknowns", static_cast<int>(pr.auto_amg_unknowns), "",
                  "linear_solver = auto: systems of at least this many unknowns use cg_amg");
-  addOption<double>(d, "solver", "amg_strong_threshold", 0.5, "", "BoomerAMG strength threshold, for cg_amg");
-  addOption<int>(d, "solver", "amg_reuse_steps", 10, "",
+  addOption<double>(d, "solver", "amg_strong_threshold", pr.amg_strong_threshold, "", "BoomerAMG strength threshold, for cg_amg");
+  addOption<int>(d, "solver", "amg_reuse_steps", pr.amg_reuse_steps, "",
                  "cg_amg: steps one multigrid hierarchy serves at most (1: rebuilt every step)");
-  addOption<double>(d, "solver", "amg_rebuild_growth", 1.5, "",
+  addOption<double>(d, "solver", "amg_rebuild_growth", pr.amg_rebuild_growth, "",
                     "cg_amg: rebuild the hierarchy early when a solve takes this many times the iterations of its "
                     "first solve");
-  addOption<bool>(d, "solver", "clip_negative_pressure", true, "", "set negative pressures to zero after the solve");
-  addOption<bool>(d, "solver", "clip_negative_dummy_pressure", false, "",
+  addOption<bool>(d, "solver", "clip_negative_pressure", pr.clip_negative, "", "set negative pressures to zero after the solve");
+  addOption<bool>(d, "solver", "clip_negative_dummy_pressure", def.clip_dummy_pressure, "",
                   "the pressure gradient (eq 4) sees wet dummies' extrapolated pressure clipped at zero "
                   "(eq 9 keeps the linear extrapolation)");
-  addOption<bool>(d, "solver", "collision", true, "", "Koshizuka's collision model against clustering");
-  addOption<double>(d, "solver", "collision_distance", 0.8, "l0", "collision distance alpha l0");
-  addOption<double>(d, "solver", "collision_restitution", 0.2, "", "restitution coefficient e of collisions");
-  addOption<int>(d, "solver", "reorder_interval", 50, "steps", "reorder fluid particles by cell every N steps (0: never)");
-  addOption<double>(d, "solver", "neighbor_skin", 0.2, "l0", "neighbour list radius beyond re_laplacian");
+  addOption<bool>(d, "solver", "collision", def.collision.enabled, "", "Koshizuka's collision model against clustering");
+  addOption<double>(d, "solver", "collision_distance", def.collision.distance, "l0", "collision distance alpha l0");
+  addOption<double>(d, "solver", "collision_restitution", def.collision.restitution, "", "restitution coefficient e of collisions");
+  addOption<int>(d, "solver", "reorder_interval", def.reorder_interval, "steps", "reorder fluid particles by cell every N steps (0: never)");
+  addOption<double>(d, "solver", "neighbor_skin", def.neighbor_skin, "l0", "neighbour list radius beyond re_laplacian");
 }
 
 void declareTime(po::options_description& d) {
+  const TimeSettings def{};
   addRequired<double>(d, "time", "end_time", "s", "simulated time");
-  addOption<double>(d, "time", "dt", 1e-3, "s", "time step; with adaptive = true, the largest step");
-  addOption<bool>(d, "time", "adaptive", false, "", "choose dt by the Courant condition dt = C l0 / u_max");
-  addOption<double>(d, "time", "courant", 0.2, "", "Courant number C");
-  addOption<double>(d, "time", "dt_min", 1e-7, "s", "an adaptive step below this stops the run");
+  addOption<double>(d, "time", "dt", def.dt, "s", "time step; with adaptive = true, the largest step");
+  addOption<bool>(d, "time", "adaptive", def.adaptive, "", "choose dt by the Courant condition dt = C l0 / u_max");
+  addOption<double>(d, "time", "courant", def.courant, "", "Courant number C");
+  addOption<double>(d, "time", "dt_min", def.dt_min, "s", "an adaptive step below this stops the run");
 }
 
 // Divergence checks (HealthSettings in core/simulation.hpp): a run stops at
 // the first step that fails one, before it is written as ordinary data.
 void declareHealth(po::options_description& d) {
-  addOption<double>(d, "health", "max_courant", 1.0, "l0",
+  const HealthSettings def{};
+  addOption<double>(d, "health", "max_courant", def.max_courant, "l0",
                     "stop when a fluid particle moves more than this in one step (u_max dt / l0); 0: off");
-  addOption<double>(d, "health", "max_energy_gain", 10.0, "",
+  addOption<double>(d, "health", "max_energy_gain", def.max_energy_gain, "",
                     "stop when a step creates mechanical energy beyond gravity's and the moving walls' work, "
                     "more than this times the kinetic energy (or 1e-3 M g l0); 0: off");
 }

@@ -9,8 +9,8 @@
 namespace mps2d {
 
 struct CollisionSettings {
-  bool enabled = false;
-  double distance = 0.5;     ///< alpha: collision distance / l0
+  bool enabled = true;
+  double distance = 0.8;     ///< alpha: collision distance / l0
   double restitution = 0.2;  ///< e
 };
 

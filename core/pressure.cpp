@@ -17,6 +17,8 @@ SourceTerm sourceTermFromName(const std::string& name) {
 
 std::vector<std::string> sourceTermNames() { return {"standard", "tanaka_masunaga"}; }
 
+const char* sourceTermName(SourceTerm s) { return s == SourceTerm::Standard ? "standard" : "tanaka_masunaga"; }
+
 std::vector<std::string> pressureSolverChoices() {
   std::vector<std::string> v{"auto"};
   for (const auto& n : linearSolverNames()) v.push_back(n);

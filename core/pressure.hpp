@@ -44,6 +44,7 @@ namespace mps2d {
 enum class SourceTerm { Standard, TanakaMasunaga };
 SourceTerm sourceTermFromName(const std::string& name);  ///< throws std::invalid_argument
 std::vector<std::string> sourceTermNames();
+const char* sourceTermName(SourceTerm s);  ///< the scene-file name of s
 
 /// Values of solver.linear_solver: "auto" (picks at the first solve of a run,
 /// by its number of unknowns: cg_amg for large systems, where its N-independent
@@ -53,7 +54,7 @@ std::vector<std::string> sourceTermNames();
 std::vector<std::string> pressureSolverChoices();
 
 struct PressureSettings {
-  SourceTerm source = SourceTerm::Standard;
+  SourceTerm source = SourceTerm::TanakaMasunaga;
   double relaxation = 1.0;        ///< factor on the standard source (1: eq 9 as written) [-]
   double gamma = 0.01;            ///< weight of the density term in the mixed source [-]
   double compressibility = 0.0;   ///< alpha of Ikeda et al. [1/Pa]

@@ -58,12 +58,18 @@ struct HealthSettings {
   double max_energy_gain = 10.0;
 };
 
+/// The defaults are the method the scene files run (app/scene.cpp declares
+/// its keys' defaults from a default-constructed SimulationSettings), so the
+/// library used directly and the command line run the same method: the
+/// seed's scheme with the README's improvements (re_n = 3.1, water's
+/// viscosity, the collision model, the mixed source of Tanaka & Masunaga).
+/// The seed's original recipe is re_n = 2.1, collision off, source Standard.
 struct SimulationSettings {
   double l0 = 0.01;
   Vec2 gravity{0.0, -9.81};
-  double viscosity = 0.0;  ///< kinematic, nu of eq 2 [m^2/s]
+  double viscosity = 1e-6;  ///< kinematic, nu of eq 2 [m^2/s] (water at 20 C)
   KernelType kernel = KernelType::Linear;
-  double re_n = 2.1;       ///< number density / gradient radius, in l0
+  double re_n = 3.1;       ///< number density / gradient radius, in l0
   double re_lap = 3.1;     ///< Laplacian radius, in l0
   bool neumann_dummies = true;  ///< dummy pressure by the wall condition (see DummyPressure)
   bool clip_dummy_pressure = false;  ///< the gradient sees max(0, P_j) of wet dummies (DummyPressure)

@@ -543,3 +543,48 @@ TEST(SceneBuild, StillTankHasNoDriver) {
   const auto b = buildScene(readScene(dataPath("still_water.ini")));
   EXPECT_TRUE(b.sim->drivers().empty());
 }
+
+// One source of defaults (issue 11): a scene that sets nothing optional runs
+// the method a default-constructed SimulationSettings describes, field by
+// field, so the library used directly and the command line agree. Fails when
+// a key's declared default and its struct field drift apart.
+TEST(SceneParse, UnsetKeysGiveTheLibrarysDefaultSettings) {
+  const SimulationSettings def{};
+  const SimulationSettings s = parseScene(sceneText(), kName).sim;
+  EXPECT_EQ(s.gravity, def.gravity);
+  EXPECT_EQ(s.viscosity, def.viscosity);
+  EXPECT_EQ(s.kernel, def.kernel);
+  EXPECT_EQ(s.re_n, def.re_n);
+  EXPECT_EQ(s.re_lap, def.re_lap);
+  EXPECT_EQ(s.neumann_dummies, def.neumann_dummies);
+  EXPECT_EQ(s.clip_dummy_pressure, def.clip_dummy_pressure);
+  EXPECT_EQ(s.beta, def.beta);
+  EXPECT_EQ(s.surface_count_ratio, def.surface_count_ratio);
+  EXPECT_EQ(s.pressure.source, def.pressure.source);
+  EXPECT_EQ(s.pressure.relaxation, def.pressure.relaxation);
+  EXPECT_EQ(s.pressure.gamma, def.pressure.gamma);
+  EXPECT_EQ(s.pressure.compressibility, def.pressure.compressibility);
+  EXPECT_EQ(s.pressure.cg_tolerance, def.pressure.cg_tolerance);
+  EXPECT_EQ(s.pressure.cg_max_iterations, def.pressure.cg_max_iterations);
+  EXPECT_EQ(s.pressure.linear_solver, def.pressure.linear_solver);
+  EXPECT_EQ(s.pressure.auto_amg_unknowns, def.pressure.auto_amg_unknowns);
+  EXPECT_EQ(s.pressure.amg_strong_threshold, def.pressure.amg_strong_threshold);
+  EXPECT_EQ(s.pressure.amg_reuse_steps, def.pressure.amg_reuse_steps);
+  EXPECT_EQ(s.pressure.amg_rebuild_growth, def.pressure.amg_rebuild_growth);
+  EXPECT_EQ(s.pressure.clip_negative, def.pressure.clip_negative);
+  EXPECT_EQ(s.collision.enabled, def.collision.enabled);
+  EXPECT_EQ(s.collision.distance, def.collision.distance);
+  EXPECT_EQ(s.collision.restitution, def.collision.restitution);
+  EXPECT_EQ(s.time.adaptive, def.time.adaptive);
+  EXPECT_EQ(s.time.dt, def.time.dt);
+  EXPECT_EQ(s.time.courant, def.time.courant);
+  EXPECT_EQ(s.time.dt_min, def.time.dt_min);
+  EXPECT_EQ(s.health.max_courant, def.health.max_courant);
+  EXPECT_EQ(s.health.max_energy_gain, def.health.max_energy_gain);
+  EXPECT_EQ(s.reorder_interval, def.reorder_interval);
+  EXPECT_EQ(s.neighbor_skin, def.neighbor_skin);
+  // The improved recipe, not the seed's original one (README "Method").
+  EXPECT_EQ(def.re_n, 3.1);
+  EXPECT_TRUE(def.collision.enabled);
+  EXPECT_EQ(def.pressure.source, SourceTerm::TanakaMasunaga);
+}
