@@ -31,8 +31,8 @@ void declareAbsorber(po::options_description& d, const std::string& pre) {
                     "zone length; 0: one wavelength from period and depth (or the only wavemaker's)");
   addOption<double>(d, pre, "period", 0.0, "s", "design period for the default length (0: the wavemaker's)");
   addOption<double>(d, pre, "depth", 0.0, "m", "design depth for the default length (0: the wavemaker's)");
-  addOption<double>(d, pre, "sigma_max", 10.0, "1/s", "damping coefficient at x_end (u *= exp(-sigma dt))");
-  addOption<double>(d, pre, "exponent", 2.0, "", "sigma = sigma_max s^exponent over the zone, s in [0, 1]");
+  addOption<double>(d, pre, "sigma_max", DampingZoneSettings{}.sigma_max, "1/s", "damping coefficient at x_end (u *= exp(-sigma dt))");
+  addOption<double>(d, pre, "exponent", DampingZoneSettings{}.exponent, "", "sigma = sigma_max s^exponent over the zone, s in [0, 1]");
   addOption<std::string>(d, pre, "rises_towards", "+x", "", "+x: zone [x_end - length, x_end]; -x: [x_end, x_end + length]");
 }
 
@@ -45,8 +45,8 @@ void declareGauge(po::options_description& d, const std::string& pre) {
 void declareProbe(po::options_description& d, const std::string& pre) {
   addRequired<double>(d, pre, "x", "m", "probe position, x");
   addRequired<double>(d, pre, "y", "m", "probe position, y");
-  addOption<int>(d, pre, "order", 1, "", "1: linear moving least squares; 0: Shepard average");
-  addOption<double>(d, pre, "dry_fraction", 0.1, "", "fluid fraction below which the probe reads 0 (dry)");
+  addOption<int>(d, pre, "order", ProbeSettings{}.order, "", "1: linear moving least squares; 0: Shepard average");
+  addOption<double>(d, pre, "dry_fraction", ProbeSettings{}.dry_fraction, "", "fluid fraction below which the probe reads 0 (dry)");
 }
 
 namespace {

@@ -111,7 +111,7 @@ void declareRunOptions(po::options_description& visible, po::options_description
       "set", po::value<std::vector<std::string>>(&a.sets)->composing(),
       "override a scene key, section.key=value (repeatable)")(
       "threads", po::value<int>(&a.threads), "OpenMP threads, 1 or more (default: OMP_NUM_THREADS or all cores)")(
-      "quiet,q", po::bool_switch(&a.quiet), "no progress line")("help,h", "this help");
+      "quiet,q", po::bool_switch(&a.quiet), "no progress on stderr (on a terminal one line rewritten each second; otherwise a line every 5 %)")("help,h", "this help");
   hidden.add_options()("scene", po::value<std::string>(&a.scene), "scene file (optional with --resume)");
 }
 

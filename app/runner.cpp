@@ -66,15 +66,37 @@ std::vector<double> seriesRow(const BuiltScene& built, const StepReport& r, cons
   return row;
 }
 
+// Progress on stderr. On a terminal: one line rewritten about once a
+// second. Otherwise (a batch log, a pipe): a whole line at every 5 % of the
+// simulated interval, so a log shows how far a long run got and how fast.
 class Progress {
  public:
-  explicit Progress(bool on) : on_(on && isatty(STDERR_FILENO)), t0_(omp_get_wtime()), last_(t0_) {}
+  Progress(bool on, double t_start, std::size_t particles)
+      : on_(on),
+        tty_(isatty(STDERR_FILENO)),
+        t0_(omp_get_wtime()),
+        last_(t0_),
+        t_start_(t_start),
+        particles_(double(particles)) {}
   void update(const StepReport& r, double end_time) {
     if (!on_) return;
     const double now = omp_get_wtime();
+    const double done = (r.time - t_start_) / std::max(1e-300, end_time - t_start_);  // fraction of this run's interval
+    const double eta = done > 0 ? (1.0 - done) / done * (now - t0_) : 0.0;
+    if (!tty_) {
+      // Milestones counted in whole twentieths, with a relative slack so
+      // that t = 0.003 of 0.02 s (0.15 less an ulp) is the 15 % line.
+      const long k = std::lround(std::floor(done * kLines + 1e-9));
+      if (k >= kLines || k <= last_line_) return;
+      last_line_ = k;
+      const double rate = (r.step - first_step_) / std::max(1e-12, now - t0_);
+      std::fprintf(stderr, "mps2d: %3.0f %%  t = %.6g / %g s  step %ld  %.1f steps/s  %.3g particle-steps/s  elapsed %.1f s  ETA %.1f s\n",
+                   100.0 * double(k) / kLines, r.time, end_time, r.step, rate, rate * particles_, now - t0_, eta);
+      std::fflush(stderr);
+      return;
+    }
     if (now - last_ < 1.0 || now - t0_ < 2.0) return;
     const double rate = (r.step - last_step_) / (now - last_);
-    const double eta = (end_time - r.time) / std::max(1e-12, r.time) * (now - t0_);
     std::fprintf(stderr, "\r  t = %8.4f / %g s   %7.1f steps/s   CG %4d it   ETA %6.0f s   ", r.time, end_time, rate,
                  r.pressure.iterations, eta);
     std::fflush(stderr);
@@ -82,14 +104,17 @@ class Progress {
     last_step_ = r.step;
     shown_ = true;
   }
+  void start(long step) { first_step_ = last_step_ = step; }
   ~Progress() {
     if (shown_) std::fprintf(stderr, "\n");
   }
 
  private:
-  bool on_;
-  double t0_, last_;
-  long last_step_ = 0;
+  static constexpr long kLines = 20;  // a line every 5 %
+  bool on_, tty_;
+  double t0_, last_, t_start_, particles_;
+  long last_line_ = 0;
+  long first_step_ = 0, last_step_ = 0;
   bool shown_ = false;
 };
 
@@ -134,7 +159,8 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
     loop.cg_iterations = sum.cg_iterations;
     checkpoint.write(sim, out, loop, omp_get_wtime());
   };
-  Progress progress(ctl.progress);
+  Progress progress(ctl.progress, sim.time(), sim.particles().size());
+  progress.start(sim.stepCount());
   // Output times: snapshot k at k * interval (read back from 15 significant
   // digits, so the time 0.3 is the double 0.3 and not 3 * 0.1), and the end
   // time. Simulation::step lands on each exactly, with whole steps of at

@@ -226,3 +226,29 @@ TEST_F(CliTest, FailedRunExitsOneAndKeepsTheFile) {
   EXPECT_TRUE(has(r.err, "solver.cg_max_iterations")) << r.err;
   EXPECT_TRUE(has(r.err, "dambreak.h5")) << r.err;
 }
+
+// Progress in a batch log (issue 11): with stderr not a terminal, a run
+// prints a whole line at every 5 % of its simulated interval (time, rate,
+// ETA), 19 lines for a run from 0 to the end; --quiet prints none.
+// Reference: the Progress class in app/runner.cpp.
+TEST_F(CliTest, ProgressLinesWhenNotATerminalAndNoneWhenQuiet) {
+  const std::string args = "run " + quote(dataPath("dambreak_ko1996.ini")) + " --set time.end_time=0.02 --threads 1";
+  const auto r = run(args + " -o loud");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::istringstream lines(r.err);
+  std::string line;
+  std::vector<std::string> progress;
+  while (std::getline(lines, line))
+    if (line.rfind("mps2d: ", 0) == 0 && has(line, " %  t = ")) progress.push_back(line);
+  ASSERT_EQ(progress.size(), 19u) << r.err;
+  EXPECT_TRUE(has(progress.front(), "  5 %")) << progress.front();
+  EXPECT_TRUE(has(progress.back(), " 95 %")) << progress.back();
+  for (const auto& l : progress) {
+    EXPECT_TRUE(has(l, "/ 0.02 s")) << l;
+    EXPECT_TRUE(has(l, "particle-steps/s")) << l;
+    EXPECT_TRUE(has(l, "ETA")) << l;
+  }
+  const auto q = run(args + " -o quiet --quiet");
+  ASSERT_EQ(q.code, 0) << q.out << q.err;
+  EXPECT_FALSE(has(q.err, " %  t = ")) << q.err;
+}
