@@ -49,18 +49,9 @@
 #include "core/checkpoint.hpp"
 #include "core/options.hpp"
 
-// Under AddressSanitizer, LeakSanitizer is turned off for this executable
-// (as in test_linear_solvers): the passive_solid_amg_reuse case runs cg_amg,
-// which starts MPI, and Open MPI's MPI_Init keeps allocations to the process
-// end by design (its plug-ins are unloaded at exit, so the stacks cannot be
-// matched by a suppression). ASan's memory-error checks stay on.
-#if defined(__SANITIZE_ADDRESS__)
-extern "C" int __lsan_is_turned_off() { return 1; }
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-extern "C" int __lsan_is_turned_off() { return 1; }
-#endif
-#endif
+// The passive_solid_amg_reuse case runs cg_amg, which starts MPI: LeakSanitizer
+// off for this executable (see the header).
+#include "lsan_off_for_mpi.hpp"
 
 namespace fs = std::filesystem;
 using namespace mps2d;

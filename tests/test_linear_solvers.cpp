@@ -20,18 +20,8 @@
 
 #include "app/scene.hpp"
 
-// Under AddressSanitizer, LeakSanitizer is turned off for this executable
-// only: hypre's cg_amg starts MPI, and Open MPI's MPI_Init keeps allocations
-// to the process end by design (its plug-ins are unloaded at exit, so the
-// stacks cannot even be matched by a suppression). ASan's memory-error
-// checks stay on; every other test keeps leak detection.
-#if defined(__SANITIZE_ADDRESS__)
-extern "C" int __lsan_is_turned_off() { return 1; }
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-extern "C" int __lsan_is_turned_off() { return 1; }
-#endif
-#endif
+// cg_amg starts MPI: LeakSanitizer off for this executable (see the header).
+#include "lsan_off_for_mpi.hpp"
 
 using namespace mps2d;
 
