@@ -1,5 +1,8 @@
 #include "bodies/registry.hpp"
 
+#include <mutex>
+#include <stdexcept>
+
 #include "bodies/body_options.hpp"
 #include "bodies/equation_of_motion.hpp"
 #include "bodies/hull_pressure.hpp"
@@ -12,48 +15,6 @@ namespace {
 
 std::string integratorPrefix(const std::string& prefix) { return prefix + ".integrator"; }
 
-/// Makes the body's particles (Kind::Body) at its initial state, with the
-/// role and density `particle(k)` gives lattice point k, and hands them to
-/// the body.
-template <class RoleAndDensity>
-void addParticles(RigidBody& body, BodyBuildContext& ctx, RoleAndDensity particle) {
-  std::vector<std::size_t> idx;
-  idx.reserve(body.referenceShape().size());
-  for (std::size_t k = 0; k < body.referenceShape().size(); ++k) {
-    const Vec2 x = body.positionOf(k, body.state());
-    const auto [role, rho] = particle(k);
-    idx.push_back(ctx.particles.add(Kind::Body, role, x, RigidBody::velocityAt(body.state(), x), rho, ctx.group));
-  }
-  body.setParticles(std::move(idx));
-}
-
-/// Gives each dummy of an equation-of-motion body the ring particle it stands
-/// behind (Particles::boundary_of): the nearest one in the body frame, the
-/// lowest index on a tie (the scene's rule for tank dummies). The core's
-/// Neumann dummies are then dry (P = 0) behind a ring particle on the free
-/// surface, as behind a tank wall above the water line. Without it every
-/// dummy was wet, and one above the water line carried the hydrostatic
-/// extrapolation P_i + rho g (y_i - y_j) < 0 into eq 9's known term and the
-/// gradient's minimum pressure next to the hull. The body is rigid, so the
-/// pairing made here holds for the whole run.
-void pairDummiesWithRing(const RigidBody& body, Particles& p) {
-  const auto& q = body.referenceShape();
-  const auto& idx = body.particles();
-  std::vector<std::size_t> ring;
-  for (std::size_t k = 0; k < q.size(); ++k)
-    if (body.layer(k) == 0) ring.push_back(k);
-  for (std::size_t k = 0; k < q.size(); ++k) {
-    if (body.layer(k) == 0) continue;
-    std::size_t best = ring.front();
-    double bd = (q[best] - q[k]).squaredNorm();
-    for (std::size_t r : ring) {
-      const double d = (q[r] - q[k]).squaredNorm();
-      if (d < bd - 1e-12 * bd || (d <= bd + 1e-12 * bd && idx[r] < idx[best])) bd = d, best = r;
-    }
-    p.boundary_of[idx[k]] = static_cast<std::int64_t>(idx[best]);
-  }
-}
-
 // ---- passive_solid (Koshizuka & Oka, eqs 18-23)
 
 void declarePassive(po::options_description&, const std::string&) {}
@@ -63,7 +24,7 @@ std::unique_ptr<FloatingBody> buildPassive(const std::string& name, const std::s
                                            RigidBody body, BodyBuildContext& ctx) {
   // Fluid of the body's density: predictor, eq 9 and correction treat them as water.
   const double rho = spec.shape.density;
-  addParticles(body, ctx, [rho](std::size_t) { return std::pair{Role::Fluid, rho}; });
+  addBodyParticles(body, ctx, [rho](std::size_t) { return std::pair{Role::Fluid, rho}; });
   return std::make_unique<PassiveSolidBody>(name, std::move(body), spec.constraints, spec.makeRestraints());
 }
 
@@ -101,7 +62,7 @@ std::unique_ptr<FloatingBody> buildEquationOfMotion(const std::string& name, con
   // a tank wall particle does.
   const double rho = ctx.fluid_density;
   body.setAccelerationFilter(getOption<double>(ctx.vm, prefix, "acceleration_filter"));
-  addParticles(body, ctx, [&body, rho](std::size_t k) {
+  addBodyParticles(body, ctx, [&body, rho](std::size_t k) {
     return std::pair{body.layer(k) == 0 ? Role::Boundary : Role::Dummy, rho};
   });
   pairDummiesWithRing(body, ctx.particles);
@@ -114,55 +75,76 @@ std::unique_ptr<FloatingBody> buildEquationOfMotion(const std::string& name, con
                                                 std::move(integ), hull);
 }
 
-// ---- the table
+// ---- the registry
 
-struct Model {
-  const char* name;
-  /// Keys of this model beyond the shared ones (body_options.hpp).
-  void (*declare)(po::options_description&, const std::string& prefix);
-  void (*validate)(const po::variables_map&, const OptionSource&, const std::string& prefix, double l0);
-  std::unique_ptr<FloatingBody> (*build)(const std::string& name, const std::string& prefix, const BodySpec&,
-                                         RigidBody, BodyBuildContext&);
+/// The models, built-in ones first. A function-local static (no global,
+/// and no static-initialisation order to get wrong: it is filled on first
+/// use, whoever calls first), guarded by its mutex because registerBodyModel
+/// may be called from any thread.
+struct Registry {
+  std::mutex mutex;
+  std::vector<BodyModel> models;
 };
 
-const Model kModels[] = {
-    {"passive_solid", declarePassive, validatePassive, buildPassive},
-    {"equation_of_motion", declareEquationOfMotion, validateEquationOfMotion, buildEquationOfMotion},
-};
+Registry& registry() {
+  static Registry r{{},
+                    {{"passive_solid", declarePassive, validatePassive, buildPassive},
+                     {"equation_of_motion", declareEquationOfMotion, validateEquationOfMotion,
+                      buildEquationOfMotion}}};
+  return r;
+}
 
-const Model& findModel(const std::string& model, const OptionSource& src, const std::string& prefix) {
-  for (const auto& m : kModels)
-    if (model == m.name) return m;
+/// A copy of the model (the registry's vector may grow meanwhile).
+BodyModel findModel(const std::string& model, const OptionSource& src, const std::string& prefix) {
+  Registry& r = registry();
   std::string list;
-  for (const auto& m : kModels) list += (list.empty() ? "" : ", ") + std::string(m.name);
+  {
+    std::lock_guard<std::mutex> lock(r.mutex);
+    for (const auto& m : r.models)
+      if (model == m.name) return m;
+    for (const auto& m : r.models) list += (list.empty() ? "" : ", ") + m.name;
+  }
   badValue(src, joinKey(prefix, "model"), model, "unknown name; valid names are: " + list);
 }
 
 }  // namespace
 
+void registerBodyModel(BodyModel model) {
+  if (model.name.empty()) throw std::invalid_argument("registerBodyModel: empty model name");
+  if (!model.build) throw std::invalid_argument("registerBodyModel: body model '" + model.name + "' has no build function");
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  for (const auto& m : r.models)
+    if (m.name == model.name)
+      throw std::invalid_argument("registerBodyModel: body model '" + model.name + "' is already registered");
+  r.models.push_back(std::move(model));
+}
+
 std::vector<std::string> bodyModelNames() {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
   std::vector<std::string> names;
-  for (const auto& m : kModels) names.emplace_back(m.name);
+  for (const auto& m : r.models) names.push_back(m.name);
   return names;
 }
 
 void declareBodyOptions(po::options_description& d, const std::string& prefix, const std::string& model,
                         const OptionSource& src) {
-  const Model& m = findModel(model, src, prefix);
+  const BodyModel m = findModel(model, src, prefix);
   declareRigidBodyOptions(d, prefix);
-  m.declare(d, prefix);
+  if (m.declare) m.declare(d, prefix);
 }
 
 void validateBodyOptions(const po::variables_map& vm, const OptionSource& src, const std::string& prefix,
                          double l0) {
-  const Model& m = findModel(getOption<std::string>(vm, prefix, "model"), src, prefix);
+  const BodyModel m = findModel(getOption<std::string>(vm, prefix, "model"), src, prefix);
   readRigidBodyOptions(vm, src, prefix, l0);
-  m.validate(vm, src, prefix, l0);
+  if (m.validate) m.validate(vm, src, prefix, l0);
 }
 
 std::unique_ptr<FloatingBody> buildBody(const std::string& name, const std::string& prefix, BodyBuildContext& ctx) {
   validateBodyOptions(ctx.vm, ctx.src, prefix, ctx.l0);
-  const Model& m = findModel(getOption<std::string>(ctx.vm, prefix, "model"), ctx.src, prefix);
+  const BodyModel m = findModel(getOption<std::string>(ctx.vm, prefix, "model"), ctx.src, prefix);
   const BodySpec spec = readRigidBodyOptions(ctx.vm, ctx.src, prefix, ctx.l0);
   RigidBody body(spec.shape, ctx.l0);
   // An initial state the constraints allow: validation has refused initial
@@ -171,6 +153,45 @@ std::unique_ptr<FloatingBody> buildBody(const std::string& name, const std::stri
   MotionConstraints(spec.constraints, body.state()).enforce(body.state(), body.state());
   body.newStep();
   return m.build(name, prefix, spec, std::move(body), ctx);
+}
+
+void addBodyParticles(RigidBody& body, BodyBuildContext& ctx,
+                      const std::function<std::pair<Role, double>(std::size_t k)>& particle) {
+  std::vector<std::size_t> idx;
+  idx.reserve(body.referenceShape().size());
+  for (std::size_t k = 0; k < body.referenceShape().size(); ++k) {
+    const Vec2 x = body.positionOf(k, body.state());
+    const auto [role, rho] = particle(k);
+    idx.push_back(ctx.particles.add(Kind::Body, role, x, RigidBody::velocityAt(body.state(), x), rho, ctx.group));
+  }
+  body.setParticles(std::move(idx));
+}
+
+/// Gives each dummy of an equation-of-motion body the ring particle it stands
+/// behind (Particles::boundary_of): the nearest one in the body frame, the
+/// lowest index on a tie (the scene's rule for tank dummies). The core's
+/// Neumann dummies are then dry (P = 0) behind a ring particle on the free
+/// surface, as behind a tank wall above the water line. Without it every
+/// dummy was wet, and one above the water line carried the hydrostatic
+/// extrapolation P_i + rho g (y_i - y_j) < 0 into eq 9's known term and the
+/// gradient's minimum pressure next to the hull. The body is rigid, so the
+/// pairing made here holds for the whole run.
+void pairDummiesWithRing(const RigidBody& body, Particles& p) {
+  const auto& q = body.referenceShape();
+  const auto& idx = body.particles();
+  std::vector<std::size_t> ring;
+  for (std::size_t k = 0; k < q.size(); ++k)
+    if (body.layer(k) == 0) ring.push_back(k);
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    if (body.layer(k) == 0) continue;
+    std::size_t best = ring.front();
+    double bd = (q[best] - q[k]).squaredNorm();
+    for (std::size_t r : ring) {
+      const double d = (q[r] - q[k]).squaredNorm();
+      if (d < bd - 1e-12 * bd || (d <= bd + 1e-12 * bd && idx[r] < idx[best])) bd = d, best = r;
+    }
+    p.boundary_of[idx[k]] = static_cast<std::int64_t>(idx[best]);
+  }
 }
 
 }  // namespace mps2d::bodies
