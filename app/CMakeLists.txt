@@ -1,11 +1,16 @@
 # Scene files and the run loop (they name concrete components, so they live
 # here and not in core/), and the mps2d command line.
 add_library(mps2d_app scene.cpp flume_scene.cpp runner.cpp run_checkpoint.cpp wait_policy.cpp)
-target_link_libraries(mps2d_app PUBLIC mps2d_core mps2d_integrators mps2d_bodies PRIVATE mps2d_warnings)
+add_library(mps2d::app ALIAS mps2d_app)
+set_target_properties(mps2d_app PROPERTIES EXPORT_NAME app)
+target_link_libraries(mps2d_app PUBLIC mps2d::core mps2d::integrators mps2d::bodies
+                                PRIVATE $<BUILD_INTERFACE:mps2d_warnings>)
 
-# mps2d_all: everything a program or test links against.
+# mps2d::all: everything a program or test links against.
 add_library(mps2d_all INTERFACE)
-target_link_libraries(mps2d_all INTERFACE mps2d_app mps2d_core mps2d_integrators mps2d_bodies mps2d_analysis)
+add_library(mps2d::all ALIAS mps2d_all)
+set_target_properties(mps2d_all PROPERTIES EXPORT_NAME all)
+target_link_libraries(mps2d_all INTERFACE mps2d::app mps2d::core mps2d::integrators mps2d::bodies mps2d::analysis)
 
 add_executable(mps2d main.cpp)
-target_link_libraries(mps2d PRIVATE mps2d_all mps2d_warnings)
+target_link_libraries(mps2d PRIVATE mps2d::all mps2d_warnings)

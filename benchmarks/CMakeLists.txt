@@ -2,24 +2,29 @@
 # are not CTest tests (timings on a shared machine are noise, not verdicts).
 # Smoke run (a few seconds): bench_fluid --steps 2 --repeats 1 --threads 1
 add_executable(bench_fluid bench_fluid.cpp)
-target_link_libraries(bench_fluid PRIVATE mps2d_all mps2d_warnings)
+target_link_libraries(bench_fluid PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(bench_fluid PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The floating-body comparison harness (seed section 3.1) and its analysis.
 add_library(mps2d_analysis roll_analysis.cpp wave_analysis.cpp)
-target_include_directories(mps2d_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mps2d_analysis PRIVATE mps2d_warnings)
+add_library(mps2d::analysis ALIAS mps2d_analysis)
+set_target_properties(mps2d_analysis PROPERTIES EXPORT_NAME analysis)
+# Included as "benchmarks/..." (installed under include/mps2d/benchmarks).
+target_include_directories(mps2d_analysis PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mps2d>)
+target_link_libraries(mps2d_analysis PRIVATE $<BUILD_INTERFACE:mps2d_warnings>)
 add_executable(compare_bodies compare_bodies.cpp)
-target_link_libraries(compare_bodies PRIVATE mps2d_all mps2d_analysis mps2d_warnings)
+target_link_libraries(compare_bodies PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(compare_bodies PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The Table 1 sweep of the flume (seed section 3.2): benchmarks/flume_sweep.cpp.
 add_executable(flume_sweep flume_sweep.cpp)
-target_link_libraries(flume_sweep PRIVATE mps2d_all mps2d_analysis mps2d_warnings)
+target_link_libraries(flume_sweep PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(flume_sweep PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Its split-run-collect path on a coarse sweep, with GNU parallel (skipped,
 # exit 77, when `parallel` is not installed) and with --jobs 2; about 30 s.
-if(NOT MPS2D_FUZZ)
+if(BUILD_TESTING AND NOT MPS2D_FUZZ)
   add_test(NAME flume_sweep_split_run_collect
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_flume_sweep.sh $<TARGET_FILE:flume_sweep>
                    ${CMAKE_CURRENT_BINARY_DIR}/flume_sweep_test)

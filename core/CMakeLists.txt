@@ -3,14 +3,18 @@
 # body model or integrator.
 file(GLOB MPS2D_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(mps2d_core ${MPS2D_CORE_SOURCES})
+add_library(mps2d::core ALIAS mps2d_core)
+set_target_properties(mps2d_core PROPERTIES EXPORT_NAME core)
+# Headers are included as "core/...", "bodies/...", "mps2d/version.hpp", from
+# the source tree here and from include/mps2d when installed.
 target_include_directories(mps2d_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
-  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mps2d>)
+# HDF5::HDF5 (FindHDF5) carries the C and C++ libraries, include directories
+# and definitions. Only linear_solvers.cpp sees hypre, MPI and CHOLMOD; a
+# static mps2d_core still passes them to whoever links it (LINK_ONLY in the
+# export), which is why the package config finds them again.
 target_link_libraries(mps2d_core
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Boost::program_options
-         ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES}
-  PRIVATE mps2d_warnings ${HYPRE_LIBRARY} ${CHOLMOD_LIBRARY} MPI::MPI_CXX)
-target_include_directories(mps2d_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-# Only linear_solvers.cpp sees hypre, MPI and CHOLMOD.
-target_include_directories(mps2d_core SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
-target_compile_definitions(mps2d_core PUBLIC ${HDF5_DEFINITIONS})
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Boost::program_options HDF5::HDF5
+  PRIVATE $<BUILD_INTERFACE:mps2d_warnings> mps2d_dep::hypre mps2d_dep::cholmod MPI::MPI_CXX)

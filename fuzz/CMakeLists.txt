@@ -2,7 +2,7 @@
 # top-level CMakeLists adds -fsanitize=fuzzer-no-link,address,undefined to
 # every library). See the README, "Sanitizers and fuzzing".
 add_executable(fuzz_scene fuzz_scene.cpp)
-target_link_libraries(fuzz_scene PRIVATE mps2d_app mps2d_warnings)
+target_link_libraries(fuzz_scene PRIVATE mps2d::app mps2d_warnings)
 target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
 set(MPS2D_FUZZ_MAX_BUILD 2000 CACHE STRING "fuzz_scene builds only scenes of fewer particles than this (bound)")

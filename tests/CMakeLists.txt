@@ -5,7 +5,7 @@ file(GLOB MPS2D_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 foreach(src ${MPS2D_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE mps2d_all GTest::gtest GTest::gtest_main mps2d_warnings)
+  target_link_libraries(${name} PRIVATE mps2d::all GTest::gtest GTest::gtest_main mps2d_warnings)
   target_compile_definitions(${name} PRIVATE
     MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MPS2D_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/data/reference"
@@ -24,3 +24,22 @@ foreach(src ${MPS2D_UNIT_TESTS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${label} TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+
+# The installed package (README "Installing and using mps2d from another
+# project"): cmake --install into a fresh prefix, then tests/consumer, a
+# project of its own, is configured with find_package(mps2d 0.1), built
+# against mps2d::app and mps2d::bodies, and run; it registers a body model
+# of its own and runs a scene with it. About a minute (a fresh configure and
+# one file to compile). Label install. Not in a sanitizer build, whose
+# static libraries would need the consumer built with the same -fsanitize.
+if(MPS2D_SANITIZE STREQUAL "")
+  add_test(NAME install_consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_test
+      -DGENERATOR=${CMAKE_GENERATOR} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DC_COMPILER=${CMAKE_C_COMPILER}
+      -DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
