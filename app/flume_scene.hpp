@@ -5,8 +5,8 @@
 // core/wave_gauges.
 //   [wavemaker.NAME]  a piston wavemaker (eq 24 with a ramp, Biesel stroke)
 //   [absorber.NAME]   a damping zone at the end of the flume
-//   [gauge.NAME]      a wave gauge at x: series column gauge.NAME [m]
-//   [probe.NAME]      a pressure probe at (x, y): series column probe.NAME [Pa]
+//   [gauge.NAME]      a wave gauge at x: series column gauge_NAME [m]
+//   [probe.NAME]      a pressure probe at (x, y): series column probe_NAME [Pa]
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -33,15 +33,36 @@ void noteFixedStepCourant(const Simulation& sim, const StepReport& r, const Simu
   sum.fixed_step_courant = std::max(sum.fixed_step_courant, c);
 }
 
-std::vector<std::string> seriesColumns(const BuiltScene& built) {
+/// The series columns: the run's own, then NAME_COLUMN per body (barge_x,
+/// barge_theta), gauge_NAME and probe_NAME. The separator is '_' because
+/// numpy.genfromtxt(names=True) deletes '.' from a header (barge.x would read
+/// as bargex). Names may themselves hold '_', so two sections can make the same
+/// column (body a_b's x and body a's b_x, body gauge's x and gauge x): that is
+/// bad input, refused before anything is written.
+std::vector<std::string> seriesColumns(const SceneDescription& d, const BuiltScene& built) {
   const Simulation& sim = *built.sim;
   std::vector<std::string> c = {"time", "dt", "cg_iterations", "cg_residual", "max_speed", "kinetic_energy",
                                 "potential_energy", "n_fluid", "n_wall", "n_dummy", "n_body", "n_free_surface",
                                 "collisions", "courant", "energy_gain"};
+  std::vector<std::string> from(c.size(), "the run");
   for (const auto& b : sim.bodies())
-    for (const auto& k : b->seriesColumns()) c.push_back(b->name() + "." + k);
-  for (const auto& g : built.gauges) c.push_back("gauge." + g.name());
-  for (const auto& p : built.probes) c.push_back("probe." + p.name());
+    for (const auto& k : b->seriesColumns()) {
+      c.push_back(b->name() + "_" + k);
+      from.push_back("[body." + b->name() + "]");
+    }
+  for (const auto& g : built.gauges) {
+    c.push_back("gauge_" + g.name());
+    from.push_back("[gauge." + g.name() + "]");
+  }
+  for (const auto& p : built.probes) {
+    c.push_back("probe_" + p.name());
+    from.push_back("[probe." + p.name() + "]");
+  }
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (c[i] == c[j])
+        throw InputError(d.path + ": " + from[j] + " and " + from[i] + " both make the series column '" + c[i] +
+                         "': rename one of them");
   return c;
 }
 
@@ -145,8 +166,8 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   if (ctl.resume) loop = checkpoint.restore(resume_from, sim, ctl.command_line);
 
   RunMetadata meta{d.text, d.resolvedOptions(), std::string("mps2d ") + kVersion, ctl.command_line};
-  RunWriter out = ctl.resume ? reopenOutput(outdir, d.output.stem, seriesColumns(built), loop)
-                             : RunWriter(outdir, d.output.stem, meta, seriesColumns(built));
+  RunWriter out = ctl.resume ? reopenOutput(outdir, d.output.stem, seriesColumns(d, built), loop)
+                             : RunWriter(outdir, d.output.stem, meta, seriesColumns(d, built));
   sum.h5 = out.h5Path();
   sum.xdmf = out.xdmfPath();
   sum.csv = out.csvPath();

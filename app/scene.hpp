@@ -76,8 +76,8 @@ ParticleEstimate estimateParticles(const SceneDescription& d);
 /// The particles, drivers and bodies of a scene, ready to run.
 struct BuiltScene {
   std::unique_ptr<Simulation> sim;
-  std::vector<WaveGauge> gauges;      ///< series columns gauge.NAME [m]
-  std::vector<PressureProbe> probes;  ///< series columns probe.NAME [Pa]
+  std::vector<WaveGauge> gauges;      ///< series columns gauge_NAME [m]
+  std::vector<PressureProbe> probes;  ///< series columns probe_NAME [Pa]
 };
 /// Building was stopped through `stop` (SIGINT, SIGTERM); nothing was made.
 class BuildInterrupted : public std::runtime_error {

@@ -295,11 +295,11 @@ int runCase(const Options& o, int k) {
   std::vector<std::string> gauges;
   for (const auto& n : kGauges) {
     key(d, "gauge." + n + ".x");
-    gauges.push_back("gauge." + n);
+    gauges.push_back("gauge_" + n);
   }
   const bool triple = d.vm.count("gauge.r1.x") && d.vm.count("gauge.r2.x");
   if (triple)
-    for (const auto& n : {"r1", "r2"}) gauges.push_back(std::string("gauge.") + n);
+    for (const auto& n : {"r1", "r2"}) gauges.push_back(std::string("gauge_") + n);
   const fs::path dir = fs::path(o.out) / ("case_" + std::to_string(k));
   fs::create_directories(dir);
   fs::remove(dir / "result.csv");
@@ -353,7 +353,7 @@ int runCase(const Options& o, int k) {
   std::map<std::string, std::complex<double>> z1;
   double period = kNaN;
   for (const auto& n : kGauges) {
-    const auto& s = u["gauge." + n];
+    const auto& s = u["gauge_" + n];
     double H = kNaN, H1 = kNaN;
     // With the body, g5 stands in it and reads the water under its bottom,
     // not a wave (data/flume_breakwater.ini): the incident height is the
@@ -381,7 +381,7 @@ int runCase(const Options& o, int k) {
     put("H1_" + n + "_m", exact(H1));
   }
   try {
-    period = analysis::dominantWavePeriod(u["gauge.g4"], w.ta, w.tb, 0.5 * T, 2.0 * T);
+    period = analysis::dominantWavePeriod(u["gauge_g4"], w.ta, w.tb, 0.5 * T, 2.0 * T);
   } catch (const std::exception& e) {
     note(std::string("period: ") + e.what());
   }
@@ -401,7 +401,7 @@ int runCase(const Options& o, int k) {
       std::vector<analysis::UniformSeries> rec;
       std::vector<double> xs;
       for (const auto& n : kTriple) {
-        rec.push_back(u["gauge." + n]);
+        rec.push_back(u["gauge_" + n]);
         xs.push_back(key(d, "gauge." + n + ".x"));
       }
       kr = analysis::separateIncidentReflected(rec, xs, T, kw, w.late, w.end).reflection_coefficient;

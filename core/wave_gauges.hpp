@@ -2,7 +2,7 @@
 // Wave gauges (free-surface elevation at a position x) and pressure probes
 // (pressure at a point (x, y)) for the wave flume of the seed's section 3.2,
 // evaluated from the particles at the end of a step and written as the time
-// series columns gauge.NAME [m] and probe.NAME [Pa].
+// series columns gauge_NAME [m] and probe_NAME [Pa].
 //
 // Both use a smooth kernel, the 2-D Wendland C2 function
 //   W(q) = (1 - q/2)^4 (2 q + 1),  q = r / h,  0 <= q < 2,          (1)

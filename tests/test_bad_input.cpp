@@ -151,6 +151,8 @@ std::vector<Case> cases() {
       {"geometry", "body above the walls", kTank, R + set("body.barge.y=0.96"), 2,
        {"[body.barge]", "above the top of the walls at y = 1 m"}},
       {"geometry", "bodies overlapping", kTank + kBodyB2, R, 2, {"[body.b2]", "overlaps [body.barge]"}},
+      {"range", "two sections making one series column", replaceAll(kTank, "[body.barge]", "[body.gauge]") + "\n[gauge.x]\nx = 0.1\n",
+       R, 2, {"[body.gauge] and [gauge.x] both make the series column 'gauge_x'"}},
       {"geometry", "body overlapping a block", kTank + "\n[block.a]\nx = 0.3\ny = 0.2\nwidth = 0.1\nheight = 0.1\n", R,
        2, {"[body.barge]", "overlaps [block.a]"}},
       {"geometry", "block in the left wall", kStill + "\n[block.a]\nx = -0.02\ny = 0\nwidth = 0.1\nheight = 0.1\n", R, 2,

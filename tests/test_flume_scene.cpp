@@ -1,7 +1,7 @@
 // The flume's scene sections (app/flume_scene.hpp): [wavemaker], [absorber],
 // [gauge], [probe] parse, check their values (errors name file, key and
-// value), build their components, and a run writes gauge.NAME and
-// probe.NAME series columns.
+// value), build their components, and a run writes gauge_NAME and
+// probe_NAME series columns.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -109,7 +109,7 @@ TEST(FlumeScene, RunWritesGaugeAndProbeColumns) {
   std::ifstream in(sum.csv);
   std::string header, row;
   std::getline(in, header);
-  EXPECT_NE(header.find("gauge.a,gauge.b,probe.bed"), std::string::npos) << header;
+  EXPECT_NE(header.find("gauge_a,gauge_b,probe_bed"), std::string::npos) << header;
   std::string line;
   while (std::getline(in, line)) row = line;
   std::printf("last row: %s\n", row.c_str());
