@@ -24,3 +24,14 @@ foreach(src ${MPS2D_UNIT_TESTS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${label} TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+
+# The Python package (python/, issue 11) installed into a fresh venv as the
+# README says, its readers checked against the CSV and HDF5 of a tiny run
+# and its plots written (tests/test_python_package.sh; about 20 s of CPU, half of it
+# making the venv and installing into it). Label python: neither a unit test (the sanitizer stage
+# runs -L unit) nor a validation. Skipped (77) without Debian's python3-venv,
+# -numpy, -h5py or -matplotlib.
+add_test(NAME python_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_python_package.sh $<TARGET_FILE:mps2d> ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_package PROPERTIES
+  LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
