@@ -26,11 +26,11 @@ foreach(src ${MPS2D_UNIT_TESTS})
 endforeach()
 
 # The Python package (python/, issue 11) installed into a fresh venv as the
-# README says, its readers checked against the CSV and HDF5 of a tiny run
-# and its plots written (tests/test_python_package.sh; about 20 s of CPU, half of it
-# making the venv and installing into it). Label python: neither a unit test (the sanitizer stage
-# runs -L unit) nor a validation. Skipped (77) without Debian's python3-venv,
-# -numpy, -h5py or -matplotlib.
+# README says, its readers checked against the CSV and HDF5 of a tiny run and
+# its plots written (tests/test_python_package.sh; about 20 s of CPU, half of
+# it making the venv and installing into it). Label python: neither a unit
+# test (the sanitizer stage runs -L unit) nor a validation. Skipped (77)
+# without Debian's python3-venv, -numpy, -h5py, -matplotlib or -setuptools.
 add_test(NAME python_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_python_package.sh $<TARGET_FILE:mps2d> ${PROJECT_SOURCE_DIR})
 set_tests_properties(python_package PROPERTIES
