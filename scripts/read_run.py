@@ -21,8 +21,10 @@ except ImportError:  # not installed: the package next to this script
     import mps2d.io as _io
 
 # The old module-level API (import read_run; read_run.load_series(...)).
-from mps2d.io import (load_series, load_snapshot, read_attributes, series_columns, snapshot_count,  # noqa: E402,F401
+from mps2d.io import (load_series, load_snapshot, read_attributes, series_columns, snapshot_count,  # noqa: E402
                       snapshot_times)
+
+__all__ = ["load_series", "load_snapshot", "read_attributes", "series_columns", "snapshot_count", "snapshot_times"]
 
 if __name__ == "__main__":
     sys.exit(_io.main(prog="read_run.py"))

@@ -160,15 +160,19 @@ grep -q "no mps2d run here" "$work/empty.err" || fail "mps2d-plot on an empty fo
 grep -q "^bodies: *my_barge$" "$work/read_run.txt" || fail "read_run.py: $(cat "$work/read_run.txt")"
 grep -q "^  probe_bed " "$work/read_run.txt" || fail "read_run.py lists no probe_bed"
 cp -r "$work/run" "$work/run_cmp"
-"$py" "$src/scripts/plot_comparison.py" "$work/run_cmp" > "$work/cmp.txt" 2>&1 || fail "plot_comparison.py on a run: $(cat "$work/cmp.txt")"
-grep -q "is one run, not a comparison" "$work/cmp.txt" || fail "plot_comparison.py did not say: $(cat "$work/cmp.txt")"
+"$py" "$src/scripts/plot_comparison.py" "$work/run_cmp" > "$work/cmp.txt" 2>&1 ||
+  fail "plot_comparison.py on a run: $(cat "$work/cmp.txt")"
+grep -q "is one run, not a comparison" "$work/cmp.txt" ||
+  fail "plot_comparison.py did not say so: $(cat "$work/cmp.txt")"
 [ -s "$work/run_cmp/tank_body_my_barge.png" ] || fail "plot_comparison.py on a run wrote no figure"
 set +e
 "$py" "$src/scripts/plot_comparison.py" "$work/empty" > "$work/cmp_empty.txt" 2>&1
 code=$?
 set -e
 [ $code -ne 0 ] || fail "plot_comparison.py on an empty folder exited 0"
-grep -q "no comparison here" "$work/cmp_empty.txt" || fail "plot_comparison.py on an empty folder: $(cat "$work/cmp_empty.txt")"
+grep -q "no comparison here" "$work/cmp_empty.txt" ||
+  fail "plot_comparison.py on an empty folder: $(cat "$work/cmp_empty.txt")"
 [ -z "$(ls "$work/empty")" ] || fail "plot_comparison.py wrote into the empty folder"
 
-echo "PASS: package installed in a venv, readers checked, $(echo $expect | wc -w) figures by each entry point, scripts OK"
+echo "PASS: package installed in a venv, readers checked, $(echo $expect | wc -w) figures by each entry point,"\
+  "scripts OK"
