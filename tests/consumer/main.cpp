@@ -225,7 +225,7 @@ int main(int argc, char** argv) {
   std::ifstream csv(s.csv);
   std::string header;
   std::getline(csv, header);
-  check(has(header, "block.Fy") && has(header, "block.x"), "CSV " + s.csv.string() + " has block.x, block.Fy");
+  check(has(header, "block_Fy") && has(header, "block_x"), "CSV " + s.csv.string() + " has block_x, block_Fy");
 
   const double fy = fy_samples ? fy_sum / fy_samples : 0.0;
   const double buoyancy = kRho * kG * kWidth * kDraft;
