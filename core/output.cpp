@@ -526,10 +526,45 @@ void RunWriter::Impl::flushData() {
   last_flush = std::chrono::steady_clock::now();
 }
 
-void RunWriter::Impl::writeXdmf() {
-  const std::string h5name = xmlEscape(stem + ".h5");
+namespace {
+
+// XDMF 3 as read by ParaView's three readers (legacy "XDMF Reader",
+// Xdmf3ReaderS, Xdmf3ReaderT; tests/test_paraview.py opens the file with each).
+// The Xdmf3 readers need every DataItem typed (an item without NumberType is
+// dropped: "Skipping unrecognized array type [None]") and a Polyvertex
+// topology with its connectivity given (without it they make 0 cells, and the
+// Points representation is blank). The connectivity is the snapshot's `id`
+// dataset: the ids are a permutation of 0..N-1 (writeSnapshot checks), so it
+// makes one vertex cell per particle without a dataset of its own.
+
+/// One snapshot dataset as an XDMF node attribute (cols > 0: N x cols).
+struct XdmfField {
+  const char* name;
+  const char* attribute_type;
+  const char* number_type;
+  int precision;
+  int cols;
+};
+
+// The types of writeSnapshot's datasets. velocity is one 2-component Vector
+// (the legacy reader pads it to 3 components, the Xdmf3 readers keep 2).
+constexpr XdmfField kXdmfFields[] = {
+    {"pressure", "Scalar", "Float", 8, 0},     {"velocity", "Vector", "Float", 8, 2},
+    {"number_density", "Scalar", "Float", 8, 0}, {"kind", "Scalar", "Char", 1, 0},
+    {"free_surface", "Scalar", "UChar", 1, 0},   {"id", "Scalar", "Int", 8, 0},
+    {"group", "Scalar", "Int", 4, 0},
+};
+
+/// `<DataItem>` over the HDF5 dataset `path`, N (x cols) elements.
+void appendHdfItem(std::string& x, const std::string& path, const std::string& n, int cols, const char* number_type,
+                   int precision) {
+  x += "<DataItem Dimensions=\"" + n + (cols > 0 ? " " + std::to_string(cols) : std::string()) + "\" NumberType=\"" +
+       number_type + "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" + path + "</DataItem>";
+}
+
+std::string xdmfText(const std::string& h5name, const std::vector<SnapshotInfo>& snaps) {
   std::string x;
-  x.reserve(512 + snaps.size() * 3000);
+  x.reserve(512 + snaps.size() * 2500);
   x += "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
        "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
        "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
@@ -538,42 +573,42 @@ void RunWriter::Impl::writeXdmf() {
   for (const auto& s : snaps) {
     const std::string n = std::to_string(s.n);
     const std::string base = h5name + ":/snapshots/" + s.name + "/";
-    auto item = [&](const std::string& dims, const char* type, int prec, const std::string& ds) {
-      return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
-             std::to_string(prec) + "\" Format=\"HDF\">" + base + ds + "</DataItem>";
-    };
-    auto scalar = [&](const char* name, const char* type, int prec) {
-      x += std::string("        <Attribute Name=\"") + name + "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-           "          " + item(n, type, prec, name) + "\n"
-           "        </Attribute>\n";
-    };
-    auto velocityComponent = [&](const char* name, int comp) {
-      x += std::string("        <Attribute Name=\"") + name + "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-           "          <DataItem ItemType=\"HyperSlab\" Type=\"HyperSlab\" Dimensions=\"" + n + " 1\">\n"
-           "            <DataItem Dimensions=\"3 2\" Format=\"XML\">0 " + std::to_string(comp) + " 1 1 " + n +
-           " 1</DataItem>\n"
-           "            " + item(n + " 2", "Float", 8, "velocity") + "\n"
-           "          </DataItem>\n"
-           "        </Attribute>\n";
-    };
     x += "      <Grid Name=\"snapshot_" + s.name + "\" GridType=\"Uniform\">\n        <Time Value=\"";
-    appendNumber(x, s.time, 0);
+    appendNumber(x, s.time, 0);  // shortest round-trip form: reads back as the exact double
     x += "\"/>\n        <Information Name=\"step\" Value=\"" + std::to_string(s.step) + "\"/>\n";
-    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\" NodesPerElement=\"1\"/>\n";
-    x += "        <Geometry GeometryType=\"XY\">\n          " + item(n + " 2", "Float", 8, "position") +
-         "\n        </Geometry>\n";
-    scalar("pressure", "Float", 8);
-    scalar("number_density", "Float", 8);
-    scalar("kind", "Char", 1);
-    scalar("free_surface", "UChar", 1);
-    scalar("id", "Int", 8);
-    scalar("group", "Int", 4);
-    velocityComponent("velocity_x", 0);
-    velocityComponent("velocity_y", 1);
+    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\" NodesPerElement=\"1\">\n          ";
+    appendHdfItem(x, base + "id", n, 0, "Int", 8);
+    x += "\n        </Topology>\n        <Geometry GeometryType=\"XY\">\n          ";
+    appendHdfItem(x, base + "position", n, 2, "Float", 8);
+    x += "\n        </Geometry>\n";
+    for (const XdmfField& f : kXdmfFields) {
+      x += std::string("        <Attribute Name=\"") + f.name + "\" AttributeType=\"" + f.attribute_type +
+           "\" Center=\"Node\">\n          ";
+      appendHdfItem(x, base + f.name, n, f.cols, f.number_type, f.precision);
+      x += "\n        </Attribute>\n";
+    }
     x += "      </Grid>\n";
   }
   x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  return x;
+}
 
+/// Throws unless p.id is a permutation of 0..N-1, which the XDMF topology
+/// needs (Particles::add numbers particles so and reordering keeps it).
+void requireIdsAreIndices(const Particles& p) {
+  std::vector<char> seen(p.size(), 0);
+  for (const std::int64_t id : p.id) {
+    if (id < 0 || static_cast<std::uint64_t>(id) >= p.size() || seen[static_cast<std::size_t>(id)])
+      throw std::logic_error("RunWriter::writeSnapshot: particle ids are not a permutation of 0.." +
+                             std::to_string(p.size()) + "-1 (id " + std::to_string(id) + ")");
+    seen[static_cast<std::size_t>(id)] = 1;
+  }
+}
+
+}  // namespace
+
+void RunWriter::Impl::writeXdmf() {
+  const std::string x = xdmfText(xmlEscape(stem + ".h5"), snaps);
   fs::path tmp = xdmf;
   tmp += ".tmp";
   {
@@ -712,6 +747,7 @@ void RunWriter::writeSnapshot(double time, long step, const Particles& p, const 
   if (p.vel.size() != n || p.pressure.size() != n || p.number_density.size() != n || p.kind.size() != n ||
       p.free_surface.size() != n || p.id.size() != n || p.group.size() != n)
     throw std::logic_error("RunWriter::writeSnapshot: particle arrays differ in length");
+  requireIdsAreIndices(p);
   ErrorPrintingOff quiet;
 
   const std::string name = snapshotName(w.next_snapshot++);

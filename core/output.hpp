@@ -69,11 +69,16 @@
 // STEM.xdmf is rewritten completely (temp file + rename, never half-written)
 // after every snapshot and on flush()/close(). It refers to the h5 file by its
 // bare name "STEM.h5", so a copied output folder still opens. Per snapshot:
-// Topology Polyvertex (N elements), Geometry XY from .../position, node
-// attributes pressure, number_density, kind, free_surface, id, group (Scalar)
-// and velocity_x, velocity_y (Scalars, HyperSlabs of the N x 2 velocity
-// dataset; no Vector attribute, because ParaView wants 3-component vectors --
-// use the Calculator filter "velocity_x*iHat + velocity_y*jHat" if needed).
+// Topology Polyvertex (N vertex cells; its connectivity is the snapshot's `id`
+// dataset, which is why writeSnapshot() requires the ids to be a permutation
+// of 0..N-1), Geometry XY from .../position, node attributes pressure,
+// number_density, kind, free_surface, id, group (Scalar) and velocity (Vector,
+// the N x 2 dataset). Every DataItem carries Dimensions, NumberType,
+// Precision and Format; times are written in shortest round-trip form, so they
+// read back as the exact doubles of the `time` attributes. ParaView 5.11 reads
+// it with all three of its readers ("XDMF Reader", Xdmf3ReaderS/T; the Xdmf3
+// readers give velocity 2 components, the legacy one 3 with z = 0);
+// tests/test_paraview.sh checks that.
 //
 // Not thread-safe: one thread uses one writer. HDF5's automatic error printing
 // is switched off while the writer calls HDF5 (and restored afterwards);
@@ -145,7 +150,8 @@ class RunWriter {
   /// Writes /snapshots/NNNNNN for the particles as stored now, flushes the
   /// file and rewrites the XDMF. A non-empty `failure` marks the snapshot as
   /// the state of a failed run (string attribute `failure` = the reason).
-  /// Throws std::logic_error if the arrays of `p` differ in length,
+  /// Throws std::logic_error if the arrays of `p` differ in length or its ids
+  /// are not a permutation of 0..N-1 (nothing is written then),
   /// std::runtime_error on an HDF5/IO failure.
   void writeSnapshot(double time, long step, const Particles& p, const std::string& failure = "");
 

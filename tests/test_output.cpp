@@ -17,10 +17,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/output.hpp"
@@ -540,20 +542,66 @@ TEST(RunWriter, XdmfIndexesSnapshots) {
   EXPECT_EQ(countOf(x, "</Grid>"), times.size() + 1);
   EXPECT_EQ(countOf(x, "GridType=\"Collection\" CollectionType=\"Temporal\""), 1u);
   EXPECT_EQ(countOf(x, "GridType=\"Uniform\""), times.size());
-  EXPECT_EQ(countOf(x, "TopologyType=\"Polyvertex\" NumberOfElements=\"7\""), times.size());
+  EXPECT_EQ(countOf(x, "TopologyType=\"Polyvertex\" NumberOfElements=\"7\" NodesPerElement=\"1\">"), times.size());
   EXPECT_EQ(countOf(x, "GeometryType=\"XY\""), times.size());
-  for (const char* a : {"pressure", "number_density", "kind", "free_surface", "id", "group", "velocity_x",
-                        "velocity_y"})
-    EXPECT_EQ(countOf(x, std::string("<Attribute Name=\"") + a + "\""), times.size()) << a;
+  // Every DataItem typed and over one HDF5 dataset (the Xdmf3 readers drop
+  // untyped items); no HyperSlab or Function items, which they also drop.
+  const std::regex item_re("<DataItem Dimensions=\"7( 2)?\" NumberType=\"(Float|Int|UChar|Char)\" "
+                           "Precision=\"(1|4|8)\" Format=\"HDF\">case\\.h5:/snapshots/[0-9]{6}/[a-z_]+</DataItem>");
+  EXPECT_EQ(countOf(x, "<DataItem "), 9 * times.size());
+  EXPECT_EQ(static_cast<std::size_t>(std::distance(std::sregex_iterator(x.begin(), x.end(), item_re),
+                                                   std::sregex_iterator())),
+            9 * times.size());
+  EXPECT_EQ(countOf(x, "ItemType"), 0u);
+  // Each attribute with the HDF5 dataset's type; velocity one 2-component vector.
+  const std::vector<std::pair<std::string, std::string>> attrs = {
+      {"pressure", "Scalar\" Center=\"Node\">\n          <DataItem Dimensions=\"7\" NumberType=\"Float\" Precision=\"8\""},
+      {"velocity", "Vector\" Center=\"Node\">\n          <DataItem Dimensions=\"7 2\" NumberType=\"Float\" Precision=\"8\""},
+      {"number_density", "Scalar\" Center=\"Node\">\n          <DataItem Dimensions=\"7\" NumberType=\"Float\" Precision=\"8\""},
+      {"kind", "Scalar\" Center=\"Node\">\n          <DataItem Dimensions=\"7\" NumberType=\"Char\" Precision=\"1\""},
+      {"free_surface", "Scalar\" Center=\"Node\">\n          <DataItem Dimensions=\"7\" NumberType=\"UChar\" Precision=\"1\""},
+      {"id", "Scalar\" Center=\"Node\">\n          <DataItem Dimensions=\"7\" NumberType=\"Int\" Precision=\"8\""},
+      {"group", "Scalar\" Center=\"Node\">\n          <DataItem Dimensions=\"7\" NumberType=\"Int\" Precision=\"4\""}};
+  for (const auto& [a, typed] : attrs)
+    EXPECT_EQ(countOf(x, "<Attribute Name=\"" + a + "\" AttributeType=\"" + typed), times.size()) << a;
+  EXPECT_EQ(countOf(x, "<Attribute "), attrs.size() * times.size());
   for (std::size_t k = 0; k < times.size(); ++k) {
     char name[16];
     std::snprintf(name, sizeof name, "%06zu", k);
-    EXPECT_NE(x.find(std::string(">case.h5:/snapshots/") + name + "/position<"), std::string::npos) << name;
+    const std::string base = std::string(">case.h5:/snapshots/") + name + "/";
+    EXPECT_NE(x.find(base + "position<"), std::string::npos) << name;
+    for (const auto& [a, typed] : attrs) EXPECT_NE(x.find(base + a + "<"), std::string::npos) << name << " " << a;
+    // The Polyvertex connectivity is the snapshot's id dataset.
+    EXPECT_NE(x.find("NodesPerElement=\"1\">\n          <DataItem Dimensions=\"7\" NumberType=\"Int\" "
+                     "Precision=\"8\" Format=\"HDF\"" + base + "id<"),
+              std::string::npos)
+        << name;
   }
   // Relative reference only.
   EXPECT_EQ(x.find(tmp.path().string()), std::string::npos);
   EXPECT_EQ(xdmfTimes(x), times);  // exact: written in shortest round-trip form
   EXPECT_FALSE(fs::exists(w.xdmfPath().string() + ".tmp"));
+}
+
+TEST(RunWriter, IdsThatAreNotVertexIndicesThrow) {
+  // The XDMF uses `id` as the Polyvertex connectivity, so it must be a
+  // permutation of 0..N-1; anything else is refused before writing.
+  TempDir tmp;
+  RunWriter w(tmp.path(), "ids", meta(), kColumns);
+  Particles p = makeParticles();
+  p.permuteFluid({2, 0, 1});
+  w.writeSnapshot(0.0, 0, p);  // a permutation is fine
+  for (const std::int64_t bad : {std::int64_t(7), std::int64_t(-1), std::int64_t(0)}) {
+    Particles q = makeParticles();
+    q.id[3] = bad;  // out of range, negative, duplicate
+    EXPECT_THROW(w.writeSnapshot(0.1, 1, q), std::logic_error) << bad;
+  }
+  EXPECT_EQ(w.snapshotCount(), 1u);
+  w.close();
+  hid_t fid = openFile(w.h5Path());
+  ASSERT_GE(fid, 0);
+  H5 f(fid, H5Fclose);
+  EXPECT_EQ(countLinks(fid, "/snapshots"), 1u);
 }
 
 TEST(RunWriter, WrongRowLengthThrows) {
