@@ -43,3 +43,14 @@ if(MPS2D_SANITIZE STREQUAL "")
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
+
+# The XDMF as ParaView reads it, and scripts/render_frames.py, with Debian's
+# pvpython (skipped, exit 77, without it): tests/test_paraview.sh. About 10 s
+# and 30 s; ctest -L paraview runs just these.
+foreach(mode readers render)
+  add_test(NAME paraview_${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.sh ${mode} $<TARGET_FILE:mps2d> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/paraview_${mode})
+  set_tests_properties(paraview_${mode} PROPERTIES LABELS "unit;paraview" SKIP_RETURN_CODE 77 TIMEOUT 300
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
+endforeach()

@@ -1,0 +1,205 @@
+"""Renders a run's snapshots to PNG frames with ParaView.
+
+    pvpython scripts/render_frames.py RUNDIR/STEM.xdmf OUTDIR [options]
+    xvfb-run -a pvpython scripts/render_frames.py ...   (no X display: Debian's
+                                                        ParaView renders with X)
+
+Writes OUTDIR/STEM_NNNNNN.png, one per snapshot (NNNNNN = the snapshot index,
+as /snapshots/NNNNNN in STEM.h5): fluid particles as point Gaussians coloured
+by pressure (one colour scale for all frames, with a colour bar), wall and
+dummy particles grey (dummies darker), body particles coloured by their group
+(one colour per body), and the time in the corner. The camera is fixed for
+the whole run: the first snapshot's extent with a margin. Make a film of the
+frames with e.g. ffmpeg -framerate 10 -i OUTDIR/STEM_%06d.png film.mp4.
+
+Options:
+    --size W H             frame size in pixels (default 1280 720)
+    --every K              every K-th snapshot only (default 1: all)
+    --pressure-range A B   colour scale [Pa] (default: 0 to the largest fluid
+                           pressure of all rendered snapshots, read first)
+    --radius R             particle radius [m] (default: half the particle
+                           spacing, measured in the first snapshot)
+
+Exit status 0 when every frame is written, 2 on bad input (a missing file,
+bad options, no X display for an X-only ParaView), with a message.
+"""
+import argparse
+import os
+import sys
+
+KIND_FLUID, KIND_WALL, KIND_DUMMY, KIND_BODY = 0, 1, 2, 3
+BODY_COLOURS = [(0.89, 0.10, 0.11), (1.00, 0.50, 0.00), (0.60, 0.31, 0.64), (0.30, 0.69, 0.29),
+                (0.65, 0.34, 0.16), (0.97, 0.51, 0.75), (1.00, 1.00, 0.20), (0.60, 0.60, 0.60)]
+
+
+def fail(msg):
+    print("render_frames.py: " + msg, file=sys.stderr)
+    sys.exit(2)
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(prog="render_frames.py", description="Renders an mps2d run's snapshots to PNG frames.")
+    p.add_argument("xdmf", help="RUNDIR/STEM.xdmf")
+    p.add_argument("outdir", help="folder for the PNG frames (created)")
+    p.add_argument("--size", nargs=2, type=int, default=[1280, 720], metavar=("W", "H"))
+    p.add_argument("--every", type=int, default=1, metavar="K")
+    p.add_argument("--pressure-range", nargs=2, type=float, metavar=("A", "B"))
+    p.add_argument("--radius", type=float, metavar="R")
+    a = p.parse_args(argv)
+    if a.size[0] < 16 or a.size[1] < 16:
+        fail("--size %d %d: both must be at least 16 pixels" % tuple(a.size))
+    if a.every < 1:
+        fail("--every %d: must be at least 1" % a.every)
+    if a.pressure_range and not a.pressure_range[0] < a.pressure_range[1]:
+        fail("--pressure-range %g %g: the first must be below the second" % tuple(a.pressure_range))
+    if a.radius is not None and not a.radius > 0:
+        fail("--radius %g: must be positive" % a.radius)
+    if not os.path.isfile(a.xdmf):
+        fail("no such file: '%s'" % a.xdmf)
+    if not os.path.isfile(os.path.splitext(a.xdmf)[0] + ".h5"):
+        fail("'%s' has no HDF5 file '%s' beside it" % (a.xdmf, os.path.splitext(a.xdmf)[0] + ".h5"))
+    return a
+
+
+def require_display():
+    """Debian's ParaView renders through X only and crashes without a display."""
+    from vtkmodules.vtkRenderingCore import vtkRenderWindow
+    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (registers the window factory)
+    if "XOpenGL" in vtkRenderWindow().GetClassName() and not os.environ.get("DISPLAY"):
+        fail("this ParaView renders through X and there is no display (DISPLAY is not set): "
+             "run it as  xvfb-run -a pvpython scripts/render_frames.py ...")
+
+
+def particle_spacing(data):
+    """Median distance from a particle to its nearest neighbour (~ l0)."""
+    from vtkmodules.vtkCommonCore import vtkIdList
+    from vtkmodules.vtkCommonDataModel import vtkPointLocator
+    n = data.GetNumberOfPoints()
+    if n < 2:
+        return 0.0
+    loc = vtkPointLocator()
+    loc.SetDataSet(data)
+    loc.BuildLocator()
+    ids = vtkIdList()
+    d = []
+    for i in range(0, n, max(1, n // 500)):
+        x = data.GetPoint(i)
+        loc.FindClosestNPoints(2, x, ids)
+        y = data.GetPoint(ids.GetId(1) if ids.GetId(0) == i else ids.GetId(0))
+        d.append(((x[0] - y[0]) ** 2 + (x[1] - y[1]) ** 2) ** 0.5)
+    d.sort()
+    return d[len(d) // 2]
+
+
+def main(argv):
+    a = parse_args(argv)
+    require_display()
+    from paraview import servermanager
+    from paraview import simple
+
+    stem = os.path.splitext(os.path.basename(a.xdmf))[0]
+    reader = simple.Xdmf3ReaderS(FileName=[os.path.abspath(a.xdmf)])
+    reader.UpdatePipelineInformation()
+    times = list(reader.TimestepValues)
+    if not times:
+        fail("'%s' has no snapshots" % a.xdmf)
+    frames = list(range(0, len(times), a.every))
+
+    def select(kinds):
+        return simple.Threshold(Input=reader, Scalars=["POINTS", "kind"], LowerThreshold=min(kinds),
+                                UpperThreshold=max(kinds), ThresholdMethod="Between")
+
+    fluid, wall, dummy, body = (select([k]) for k in (KIND_FLUID, KIND_WALL, KIND_DUMMY, KIND_BODY))
+
+    reader.UpdatePipeline(times[0])
+    first = servermanager.Fetch(reader)
+    radius = a.radius if a.radius is not None else 0.5 * particle_spacing(first)
+    if not radius > 0:
+        fail("cannot measure the particle spacing in the first snapshot: give --radius")
+    bounds = first.GetBounds()
+    body.UpdatePipeline(times[0])
+    groups = sorted({int(v) for v in body.PointData["group"].GetRange()}) if body.PointData["group"] else []
+    if a.pressure_range:
+        p_range = a.pressure_range
+    else:
+        p_max = 0.0
+        for k in frames:
+            fluid.UpdatePipeline(times[k])
+            arr = fluid.PointData["pressure"]
+            if arr is not None:
+                p_max = max(p_max, arr.GetRange()[1])
+        p_range = [0.0, p_max if p_max > 0 else 1.0]
+
+    view = simple.CreateRenderView()
+    view.ViewSize = a.size
+    view.OrientationAxesVisibility = 0
+    view.Background = [1.0, 1.0, 1.0]
+    try:  # ParaView >= 5.10 takes the background from the palette unless told
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+
+    def gaussians(src, colour=None):
+        d = simple.Show(src, view)
+        d.SetRepresentationType("Point Gaussian")
+        d.GaussianRadius = radius
+        d.ShaderPreset = "Sphere"
+        if colour is not None:
+            simple.ColorBy(d, None)
+            d.AmbientColor = d.DiffuseColor = colour
+        return d
+
+    gaussians(wall, (0.70, 0.70, 0.70))
+    gaussians(dummy, (0.30, 0.30, 0.30))
+    fd = gaussians(fluid)
+    simple.ColorBy(fd, ("POINTS", "pressure"))
+    lut = simple.GetColorTransferFunction("pressure")
+    lut.ApplyPreset("Viridis (matplotlib)", True)
+    lut.RescaleTransferFunction(p_range[0], p_range[1])
+    lut.AutomaticRescaleRangeMode = "Never"
+    bar = simple.GetScalarBar(lut, view)
+    bar.Title = "pressure [Pa]"
+    bar.ComponentTitle = ""
+    bar.TitleColor = bar.LabelColor = [0.0, 0.0, 0.0]
+    bar.Visibility = 1
+    fd.SetScalarBarVisibility(view, True)
+    if groups:
+        bd = gaussians(body)
+        simple.ColorBy(bd, ("POINTS", "group"))
+        glut = simple.GetColorTransferFunction("group")
+        glut.InterpretValuesAsCategories = 1
+        glut.Annotations = sum((["%d" % g, "body %d" % g] for g in range(groups[0], groups[-1] + 1)), [])
+        glut.IndexedColors = sum((list(BODY_COLOURS[i % len(BODY_COLOURS)])
+                                  for i in range(groups[-1] - groups[0] + 1)), [])
+        bd.SetScalarBarVisibility(view, False)
+
+    label = simple.Text()
+    ld = simple.Show(label, view)
+    ld.WindowLocation = "Upper Left Corner"
+    ld.Color = [0.0, 0.0, 0.0]
+    ld.FontSize = 18
+
+    # Fixed 2-D camera over the first snapshot's extent with a 5 % margin.
+    cx, cy = 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3])
+    w, h = (bounds[1] - bounds[0]) * 1.1 + 2 * radius, (bounds[3] - bounds[2]) * 1.1 + 2 * radius
+    view.CameraPosition = [cx, cy, 10.0 * max(w, h, 1e-9)]
+    view.CameraFocalPoint = [cx, cy, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.CameraParallelProjection = 1
+    view.CameraParallelScale = 0.5 * max(h, w * a.size[1] / a.size[0])
+
+    os.makedirs(a.outdir, exist_ok=True)
+    for k in frames:
+        view.ViewTime = times[k]
+        label.Text = "%s   t = %.4f s" % (stem, times[k])
+        out = os.path.join(a.outdir, "%s_%06d.png" % (stem, k))
+        simple.SaveScreenshot(out, view, ImageResolution=a.size)
+        if not os.path.isfile(out):
+            print("render_frames.py: ParaView wrote no '%s'" % out, file=sys.stderr)
+            sys.exit(1)
+    print("%d frames in %s (%s_NNNNNN.png), pressure scale %g..%g Pa, particle radius %g m" %
+          (len(frames), a.outdir, stem, p_range[0], p_range[1], radius))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
