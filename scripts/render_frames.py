@@ -1,16 +1,18 @@
 """Renders a run's snapshots to PNG frames with ParaView.
 
     pvpython scripts/render_frames.py RUNDIR/STEM.xdmf OUTDIR [options]
-    xvfb-run -a pvpython scripts/render_frames.py ...   (no X display: Debian's
-                                                        ParaView renders with X)
+
+Debian's ParaView renders through X; without a display (DISPLAY unset) the
+script starts its own virtual one with Xvfb (Debian's `xvfb`) for the run.
 
 Writes OUTDIR/STEM_NNNNNN.png, one per snapshot (NNNNNN = the snapshot index,
 as /snapshots/NNNNNN in STEM.h5): fluid particles as point Gaussians coloured
 by pressure (one colour scale for all frames, with a colour bar), wall and
 dummy particles grey (dummies darker), body particles coloured by their group
 (one colour per body), and the time in the corner. The camera is fixed for
-the whole run: the first snapshot's extent with a margin. Make a film of the
-frames with e.g. ffmpeg -framerate 10 -i OUTDIR/STEM_%06d.png film.mp4.
+the whole run: the first snapshot's extent with a margin, the colour bar on
+the right. Make a film of the frames with e.g.
+    ffmpeg -framerate 10 -i OUTDIR/STEM_%06d.png film.mp4
 
 Options:
     --size W H             frame size in pixels (default 1280 720)
@@ -21,10 +23,14 @@ Options:
                            spacing, measured in the first snapshot)
 
 Exit status 0 when every frame is written, 2 on bad input (a missing file,
-bad options, no X display for an X-only ParaView), with a message.
+bad options, no display and no Xvfb for an X-only ParaView), with a message.
 """
 import argparse
+import atexit
 import os
+import select
+import shutil
+import subprocess
 import sys
 
 KIND_FLUID, KIND_WALL, KIND_DUMMY, KIND_BODY = 0, 1, 2, 3
@@ -61,13 +67,46 @@ def parse_args(argv):
     return a
 
 
-def require_display():
-    """Debian's ParaView renders through X only and crashes without a display."""
+def _die_with_parent():
+    """In the Xvfb child: SIGTERM when this process ends, even by a crash."""
+    import ctypes
+    import signal
+    PR_SET_PDEATHSIG = 1
+    ctypes.CDLL(None).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+def ensure_display(size):
+    """Debian's ParaView renders through X only (and crashes without a
+    display): with no DISPLAY, start a private Xvfb for this process."""
     from vtkmodules.vtkRenderingCore import vtkRenderWindow
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (registers the window factory)
-    if "XOpenGL" in vtkRenderWindow().GetClassName() and not os.environ.get("DISPLAY"):
-        fail("this ParaView renders through X and there is no display (DISPLAY is not set): "
-             "run it as  xvfb-run -a pvpython scripts/render_frames.py ...")
+    if os.environ.get("DISPLAY") or "XOpenGL" not in vtkRenderWindow().GetClassName():
+        return
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        fail("this ParaView renders through X, there is no display (DISPLAY is not set) and no Xvfb "
+             "to make one (Debian: apt-get install xvfb xauth)")
+    # -displayfd: Xvfb picks a free display number itself and writes it to
+    # the pipe once it accepts connections (no race between parallel runs).
+    # -noreset: ParaView's OpenGL probe opens and closes a connection; a
+    # server that then resets can refuse the next one (xvfb-run -a failed so, 1 run in 3, on a
+    # loaded machine: "bad X server connection"; with -noreset 0 in 6).
+    r, w = os.pipe()
+    screen = "%dx%dx24" % (max(1920, size[0]), max(1080, size[1]))
+    proc = subprocess.Popen([xvfb, "-displayfd", str(w), "-screen", "0", screen, "-nolisten", "tcp", "-noreset"],
+                            pass_fds=(w,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            preexec_fn=_die_with_parent)
+    os.close(w)
+    atexit.register(lambda: (proc.terminate(), proc.wait(10)))
+    number = b""
+    while not number.endswith(b"\n"):
+        ready, _, _ = select.select([r], [], [], 30.0)
+        chunk = os.read(r, 16) if ready else b""
+        if not chunk:
+            fail("Xvfb gave no display number (exit status %s)" % proc.poll())
+        number += chunk
+    os.close(r)
+    os.environ["DISPLAY"] = ":" + number.decode().strip()
 
 
 def particle_spacing(data):
@@ -93,7 +132,7 @@ def particle_spacing(data):
 
 def main(argv):
     a = parse_args(argv)
-    require_display()
+    ensure_display(a.size)
     from paraview import servermanager
     from paraview import simple
 
@@ -179,9 +218,11 @@ def main(argv):
     ld.Color = [0.0, 0.0, 0.0]
     ld.FontSize = 18
 
-    # Fixed 2-D camera over the first snapshot's extent with a 5 % margin.
-    cx, cy = 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3])
+    # Fixed 2-D camera over the first snapshot's extent with a 5 % margin, and
+    # a band on the right (a quarter of the width) for the colour bar.
     w, h = (bounds[1] - bounds[0]) * 1.1 + 2 * radius, (bounds[3] - bounds[2]) * 1.1 + 2 * radius
+    cx, cy = 0.5 * (bounds[0] + bounds[1]) + 0.125 * w, 0.5 * (bounds[2] + bounds[3])
+    w *= 1.25
     view.CameraPosition = [cx, cy, 10.0 * max(w, h, 1e-9)]
     view.CameraFocalPoint = [cx, cy, 0.0]
     view.CameraViewUp = [0.0, 1.0, 0.0]

@@ -7,10 +7,10 @@ For the legacy "XDMF Reader" (XDMFReader), Xdmf3ReaderS, Xdmf3ReaderT and
 whatever OpenDataFile picks: the time steps equal the snapshots' `time`
 attributes exactly (as doubles); at the first and the last step the points
 are the `position` dataset, there is one 1-point vertex cell per particle
-(covering every point once), and the
-point arrays are exactly the snapshot's datasets, velocity as one vector of
-2 components (3 with z = 0 are accepted: the legacy reader pads it). Prints
-one line per reader; exit status 1 with the failures listed, 0 if all pass.
+(covering every point once), and the point arrays are exactly the snapshot's
+datasets, velocity as one vector of 2 components (3 with z = 0 are accepted:
+the legacy reader pads it). Prints one line per reader; exit status 1 with
+the failures listed, 0 if all pass.
 """
 import os
 import sys

@@ -1,7 +1,8 @@
 #!/bin/bash
 # ctest paraview_readers / paraview_render: the run's XDMF as
 # ParaView users open it, with ParaView's own Python (pvpython, Debian's
-# `paraview` package; headless rendering through xvfb-run, Debian's `xvfb`).
+# `paraview` package; headless, render_frames.py renders on a private Xvfb
+# display, Debian's `xvfb`).
 # Both make a tiny run first: the oscillating tank with its barge at
 # l0 = 0.02 m, dt = 2 ms, snapshots every 0.013 s to t = 1/30 s (0, 0.013,
 # 0.026 and 0.03333333333333333 s: the last time needs 16 digits, so a
@@ -14,8 +15,8 @@
 #            colours and the body's colour in it, and that bad input (a
 #            missing file, a bad option) exits 2 writing nothing.
 # Usage: test_paraview.sh readers|render MPS2D SOURCE_DIR WORKDIR.
-# Exit 77 (ctest SKIP) when pvpython (or for render, any X display or
-# xvfb-run) is missing.
+# Exit 77 (ctest SKIP) when pvpython (or for render, both an X display and
+# Xvfb) is missing.
 set -u
 mode=$1
 mps2d=$2
@@ -26,15 +27,11 @@ if ! command -v pvpython >/dev/null 2>&1; then
   echo "SKIP: pvpython is not installed (Debian: apt-get install paraview python3-paraview xvfb xauth, as .ci/setup.sh does)"
   exit 77
 fi
-# Debian's ParaView renders through X: use the display if there is one, else
-# a virtual one.
-pv=(pvpython)
-if [ "$mode" = render ] && [ -z "${DISPLAY:-}" ]; then
-  if ! command -v xvfb-run >/dev/null 2>&1; then
-    echo "SKIP: no X display and no xvfb-run (apt-get install xvfb xauth) for pvpython to render with"
-    exit 77
-  fi
-  pv=(xvfb-run -a pvpython)
+# Debian's ParaView renders through X; with no display render_frames.py starts
+# its own Xvfb.
+if [ "$mode" = render ] && [ -z "${DISPLAY:-}" ] && ! command -v Xvfb >/dev/null 2>&1; then
+  echo "SKIP: no X display and no Xvfb (apt-get install xvfb xauth) for pvpython to render with"
+  exit 77
 fi
 rm -rf "$work"
 mkdir -p "$work" || fail "cannot make $work"
@@ -51,9 +48,8 @@ case "$mode" in
     ;;
   render)
     frames="$work/frames"
-    "${pv[@]}" "$src/scripts/render_frames.py" "$xdmf" "$frames" --size 320 240 || fail "render_frames.py failed"
+    pvpython "$src/scripts/render_frames.py" "$xdmf" "$frames" --size 320 240 || fail "render_frames.py failed"
     # Bad input: exit 2, a message, no frames.
-    # (Refused before anything is rendered, so no display is needed.)
     for bad in "$run/nothing.xdmf $work/bad1|no such file: '$run/nothing.xdmf'" \
                "$xdmf $work/bad2 --every 0|--every 0: must be at least 1" \
                "$xdmf $work/bad3 --size 8 240|--size 8 240: both must be at least 16 pixels"; do
