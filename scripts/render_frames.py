@@ -89,8 +89,9 @@ def ensure_display(size):
     # -displayfd: Xvfb picks a free display number itself and writes it to
     # the pipe once it accepts connections (no race between parallel runs).
     # -noreset: ParaView's OpenGL probe opens and closes a connection; a
-    # server that then resets can refuse the next one (xvfb-run -a failed so, 1 run in 3, on a
-    # loaded machine: "bad X server connection"; with -noreset 0 in 6).
+    # server that then resets can refuse the next one (xvfb-run -a failed so
+    # in 1 run of 3 on a loaded machine, "bad X server connection"; with
+    # -noreset, 0 of 6).
     r, w = os.pipe()
     screen = "%dx%dx24" % (max(1920, size[0]), max(1080, size[1]))
     proc = subprocess.Popen([xvfb, "-displayfd", str(w), "-screen", "0", screen, "-nolisten", "tcp", "-noreset"],
