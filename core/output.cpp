@@ -529,7 +529,7 @@ void RunWriter::Impl::flushData() {
 namespace {
 
 // XDMF 3 as read by ParaView's three readers (legacy "XDMF Reader",
-// Xdmf3ReaderS, Xdmf3ReaderT; tests/test_paraview.py opens the file with each).
+// Xdmf3ReaderS, Xdmf3ReaderT; tests/test_paraview.sh opens the file with each).
 // The Xdmf3 readers need every DataItem typed (an item without NumberType is
 // dropped: "Skipping unrecognized array type [None]") and a Polyvertex
 // topology with its connectivity given (without it they make 0 cells, and the
