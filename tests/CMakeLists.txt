@@ -54,3 +54,15 @@ add_test(NAME python_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_python_package.sh $<TARGET_FILE:mps2d> ${PROJECT_SOURCE_DIR})
 set_tests_properties(python_package PROPERTIES
   LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# The XDMF as ParaView reads it, and scripts/render_frames.py, with Debian's
+# pvpython (skipped, exit 77, without it): tests/test_paraview.sh. About 10 s
+# and 30 s; ctest -L paraview runs just these. Not labelled unit: the
+# sanitizer stage (-L unit) need not run ParaView.
+foreach(mode readers render)
+  add_test(NAME paraview_${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.sh ${mode} $<TARGET_FILE:mps2d> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/paraview_${mode})
+  set_tests_properties(paraview_${mode} PROPERTIES LABELS paraview SKIP_RETURN_CODE 77 TIMEOUT 300
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
+endforeach()
