@@ -451,6 +451,16 @@ TEST(BadInput, BuildStopsWhenAsked) {
   EXPECT_NO_THROW(buildScene(d, &stop));
 }
 
+// Whether process `pid` has a handler for SIGINT: the SigCgt mask of
+// /proc/PID/status (Linux), bit SIGINT - 1.
+static bool catchesSigint(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1u;
+  return false;
+}
+
 // SIGINT while a large scene is being built (2.8 million particles: still
 // water at l0 = 0.5 mm, which takes well over a second to build) stops the
 // binary within 2 s with exit 1, says so, and writes nothing.
@@ -463,11 +473,24 @@ TEST(BadInput, SigintDuringBuildStopsPromptlyAndWritesNothing) {
   if (pid == 0) {
     std::freopen(err.c_str(), "w", stderr);
     std::freopen("/dev/null", "w", stdout);
+    ::setenv("OMP_WAIT_POLICY", "passive", 1);  // no re-exec (app/wait_policy): one image, one handler
     ::execl(MPS2D_BINARY, MPS2D_BINARY, "run", scene.c_str(), "--set", "domain.l0=0.0005", "-q", "--threads", "1",
             "-o", out.c_str(), static_cast<char*>(nullptr));
     std::_Exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Signal once the binary catches SIGINT (its handler is installed before
+  // the scene is read), not after a fixed delay: on a loaded machine the
+  // start-up alone can outlast any fixed delay, and SIGINT would then kill it.
+  const auto start = std::chrono::steady_clock::now();
+  while (!catchesSigint(pid)) {
+    if (std::chrono::steady_clock::now() - start > std::chrono::seconds(30)) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      FAIL() << "the binary did not install its SIGINT handler within 30 s";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into the build
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(::kill(pid, SIGINT), 0);
   int st = 0;
