@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -129,11 +130,11 @@ Hid vlenStringType() {
 }
 
 /// Creates or replaces a variable-length string attribute on `loc`.
+void deleteAttrIfExists(hid_t loc, const std::string& name);
+
 void writeStringAttr(hid_t loc, const std::string& name, const std::string& value) {
   const std::string what = "attribute '" + name + "'";
-  const htri_t ex = H5Aexists(loc, name.c_str());
-  checkErr(ex < 0 ? -1 : 0, "H5Aexists " + what);
-  if (ex > 0) checkErr(H5Adelete(loc, name.c_str()), "H5Adelete " + what);
+  deleteAttrIfExists(loc, name);
   Hid type = vlenStringType();
   Hid space = scalarSpace();
   Hid attr(checkId(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
@@ -145,19 +146,30 @@ void writeStringAttr(hid_t loc, const std::string& name, const std::string& valu
 
 void writeStringArrayAttr(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
   const std::string what = "attribute '" + name + "'";
+  deleteAttrIfExists(loc, name);
   Hid type = vlenStringType();
   const hsize_t n = values.size();
   Hid space = makeSpace(1, &n);
   Hid attr(checkId(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
                    "H5Acreate2 " + what),
            H5Aclose);
+  if (values.empty()) return;  // nothing to write (HDF5 refuses a null buffer)
   std::vector<const char*> ptrs;
   for (const auto& v : values) ptrs.push_back(v.c_str());
   checkErr(H5Awrite(attr.get(), type.get(), ptrs.data()), "H5Awrite " + what);
 }
 
+/// Deletes attribute `name` of `loc` if it exists (so it can be written anew, of any type).
+void deleteAttrIfExists(hid_t loc, const std::string& name) {
+  const std::string what = "attribute '" + name + "'";
+  const htri_t ex = H5Aexists(loc, name.c_str());
+  checkErr(ex < 0 ? -1 : 0, "H5Aexists " + what);
+  if (ex > 0) checkErr(H5Adelete(loc, name.c_str()), "H5Adelete " + what);
+}
+
 template <class T>
 void writeScalarAttr(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, T value) {
+  deleteAttrIfExists(loc, name);
   Hid space = scalarSpace();
   Hid attr(checkId(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
                    std::string("H5Acreate2 attribute '") + name + "'"),
@@ -165,17 +177,48 @@ void writeScalarAttr(hid_t loc, const char* name, hid_t file_type, hid_t mem_typ
   checkErr(H5Awrite(attr.get(), mem_type, &value), std::string("H5Awrite attribute '") + name + "'");
 }
 
-/// Writes a contiguous dataset of `rows` (x `cols` if cols > 0) elements.
-void writeArray(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, hsize_t rows, hsize_t cols,
-                const void* data) {
+/// Largest number of rows in one chunk of a compressed snapshot array: 512 KiB
+/// of a double N x 1 array, 1 MiB of an N x 2 one, 64 KiB of an int8 one.
+constexpr hsize_t kSnapshotChunkRows = 65536;
+
+/// Dataset creation properties: shuffle + deflate at `level` on chunks of
+/// `chunk` (rank 1 or 2); the default (contiguous) for level 0.
+Hid compressedLayout(int rank, const hsize_t* chunk, int level) {
+  Hid dcpl(checkId(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate"), H5Pclose);
+  if (level > 0) {
+    checkErr(H5Pset_chunk(dcpl.get(), rank, chunk), "H5Pset_chunk");
+    checkErr(H5Pset_shuffle(dcpl.get()), "H5Pset_shuffle");
+    checkErr(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(level)), "H5Pset_deflate");
+  }
+  return dcpl;
+}
+
+/// Writes a dataset of `rows` (x `cols` if cols > 0) elements with string
+/// attributes `units` and `description`: contiguous, or with compression > 0
+/// chunked (kSnapshotChunkRows rows) and compressed (an empty one stays
+/// contiguous: HDF5 chunks cannot be empty). Returns the open dataset.
+Hid writeArray(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, hsize_t rows, hsize_t cols,
+               const void* data, int compression, const char* units, const char* description) {
   const hsize_t dims[2] = {rows, cols};
-  Hid space = makeSpace(cols > 0 ? 2 : 1, dims);
-  Hid ds(checkId(H5Dcreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  const int rank = cols > 0 ? 2 : 1;
+  Hid space = makeSpace(rank, dims);
+  const hsize_t chunk[2] = {std::min(rows, kSnapshotChunkRows), cols};
+  Hid dcpl = compressedLayout(rank, chunk, rows > 0 ? compression : 0);
+  Hid ds(checkId(H5Dcreate2(loc, name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                  std::string("H5Dcreate2 dataset '") + name + "'"),
          H5Dclose);
   if (rows > 0)
     checkErr(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
              std::string("H5Dwrite dataset '") + name + "'");
+  writeStringAttr(ds.get(), "units", units);
+  writeStringAttr(ds.get(), "description", description);
+  return ds;
+}
+
+/// Validates a plain HDF5 link name given by the caller (a body or property).
+void validateLinkName(const std::string& n, const std::string& what) {
+  if (n.empty() || n == "." || n == ".." || n.find('/') != std::string::npos)
+    throw std::invalid_argument("RunWriter: invalid " + what + " name '" + n + "' (empty, '.', '..' or with '/')");
 }
 
 // ---------------------------------------------------------------- text helpers
@@ -240,6 +283,22 @@ struct FileCloser {
 };
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
+/// Adds the wall time of its scope to `sum`.
+class WriteTimer {
+ public:
+  explicit WriteTimer(double& sum) : sum_(sum), t0_(std::chrono::steady_clock::now()) {}
+  ~WriteTimer() { sum_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  WriteTimer(const WriteTimer&) = delete;
+  WriteTimer& operator=(const WriteTimer&) = delete;
+
+ private:
+  double& sum_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+/// 2^53: doubles up to this are whole numbers exactly as int64.
+constexpr double kLargestExactInteger = 9007199254740992.0;
+
 struct SnapshotInfo {
   std::string name;
   double time;
@@ -258,7 +317,12 @@ struct RunWriter::Impl {
 
   Hid file;
   Hid snapshots_group;
+  Hid time_ds, step_ds;     ///< /time and /step, one entry per snapshot
   std::vector<Hid> series;  ///< one dataset per column
+  std::vector<bool> integer_column;  ///< series[c] is int64
+  std::vector<std::string> group_names;
+  int compression = 0;
+  double write_seconds = 0.0;
 
   std::vector<std::vector<double>> buffer;  ///< per column, rows not yet in the h5
   hsize_t rows_written = 0;                 ///< current extent of the /series datasets
@@ -279,6 +343,8 @@ struct RunWriter::Impl {
   void requireOpen(const char* fn) const {
     if (!open) throw std::logic_error(std::string("RunWriter::") + fn + ": writer is closed");
   }
+  void createSnapshotIndex();
+  void appendSnapshotIndex(double time, long step);
   void writeSeriesBuffer();
   void writeCsvPending();
   void flushData();  ///< series buffer + CSV + H5Fflush
@@ -290,6 +356,27 @@ struct RunWriter::Impl {
 void RunWriter::Impl::create(const fs::path& outdir, const std::string& stem_, const RunMetadata& meta,
                              const std::vector<std::string>& cols) {
   setPaths(outdir, stem_, cols);
+  if (meta.series.size() != columns.size())
+    throw std::invalid_argument("RunWriter: " + std::to_string(meta.series.size()) + " series units for " +
+                                std::to_string(columns.size()) + " columns");
+  if (meta.compression < 0 || meta.compression > 9)
+    throw std::invalid_argument("RunWriter: compression level " + std::to_string(meta.compression) +
+                                " is not in 0..9");
+  {
+    std::set<std::string> seen;
+    for (const auto& b : meta.bodies) {
+      validateLinkName(b.name, "body");
+      if (!seen.insert(b.name).second) throw std::invalid_argument("RunWriter: duplicate body '" + b.name + "'");
+      std::set<std::string> props;
+      for (const auto& q : b.properties) {
+        validateLinkName(q.name, "body property");
+        if (!props.insert(q.name).second)
+          throw std::invalid_argument("RunWriter: duplicate property '" + q.name + "' of body '" + b.name + "'");
+      }
+    }
+  }
+  compression = meta.compression;
+  group_names = meta.group_names;
 
   // Directory.
   std::error_code ec;
@@ -318,6 +405,8 @@ void RunWriter::Impl::create(const fs::path& outdir, const std::string& stem_, c
   writeStringAttr(root, "version", meta.program_version);
   writeStringAttr(root, "command_line", meta.command_line);
   writeStringAttr(root, "status", "running");
+  writeScalarAttr(root, "compression", H5T_STD_I32LE, H5T_NATIVE_INT32, static_cast<std::int32_t>(compression));
+  writeStringArrayAttr(root, "group_names", group_names);
 
   {
     Hid g(checkId(H5Gcreate2(root, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 /series"),
@@ -325,15 +414,43 @@ void RunWriter::Impl::create(const fs::path& outdir, const std::string& stem_, c
     writeStringArrayAttr(g.get(), "columns", columns);
     const hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = 1024;
     Hid space = makeSpace(1, &dims, &maxdims);
-    Hid dcpl(checkId(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate"), H5Pclose);
-    checkErr(H5Pset_chunk(dcpl.get(), 1, &chunk), "H5Pset_chunk");
+    Hid real_dcpl = compressedLayout(1, &chunk, compression), int_dcpl = compressedLayout(1, &chunk, compression);
+    for (const hid_t dcpl : {real_dcpl.get(), int_dcpl.get()})
+      checkErr(H5Pset_chunk(dcpl, 1, &chunk), "H5Pset_chunk");  // also uncompressed: extendible
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    checkErr(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &nan), "H5Pset_fill_value");
-    for (const auto& c : columns)
-      series.emplace_back(checkId(H5Dcreate2(g.get(), c.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                                             dcpl.get(), H5P_DEFAULT),
-                                  "H5Dcreate2 /series/" + c),
+    checkErr(H5Pset_fill_value(real_dcpl.get(), H5T_NATIVE_DOUBLE, &nan), "H5Pset_fill_value");
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const bool integer = meta.series[c].integer;
+      integer_column.push_back(integer);
+      series.emplace_back(checkId(H5Dcreate2(g.get(), columns[c].c_str(), integer ? H5T_STD_I64LE : H5T_IEEE_F64LE,
+                                             space.get(), H5P_DEFAULT, integer ? int_dcpl.get() : real_dcpl.get(),
+                                             H5P_DEFAULT),
+                                  "H5Dcreate2 /series/" + columns[c]),
                           H5Dclose);
+      writeStringAttr(series.back().get(), "units", meta.series[c].unit);
+    }
+  }
+  createSnapshotIndex();
+  {
+    Hid g(checkId(H5Gcreate2(root, "bodies", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 /bodies"),
+          H5Gclose);
+    for (const auto& b : meta.bodies) {
+      const std::string where = "/bodies/" + b.name;
+      Hid bg(checkId(H5Gcreate2(g.get(), b.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 " + where),
+             H5Gclose);
+      writeStringAttr(bg.get(), "model", b.model);
+      writeScalarAttr(bg.get(), "group", H5T_STD_I32LE, H5T_NATIVE_INT32, static_cast<std::int32_t>(b.group));
+      for (const auto& q : b.properties) {
+        Hid space = scalarSpace();
+        Hid ds(checkId(H5Dcreate2(bg.get(), q.name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                                  H5P_DEFAULT),
+                       "H5Dcreate2 " + where + "/" + q.name),
+               H5Dclose);
+        checkErr(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &q.value),
+                 "H5Dwrite " + where + "/" + q.name);
+        writeStringAttr(ds.get(), "units", q.unit);
+      }
+    }
   }
   snapshots_group = Hid(checkId(H5Gcreate2(root, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                                 "H5Gcreate2 /snapshots"),
@@ -371,12 +488,36 @@ std::string RunWriter::Impl::csvHeader() const {
 
 namespace {
 
+/// Appends `n` values of `mem_type` to the 1-D extendible dataset `ds` that
+/// holds `len` values now.
+void appendToDataset(hid_t ds, hsize_t len, hsize_t n, hid_t mem_type, const void* data, const std::string& what) {
+  const hsize_t new_len = len + n;
+  Hid mem = makeSpace(1, &n);
+  checkErr(H5Dset_extent(ds, &new_len), "H5Dset_extent " + what);
+  Hid fspace(checkId(H5Dget_space(ds), "H5Dget_space " + what), H5Sclose);
+  checkErr(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &len, nullptr, &n, nullptr), "H5Sselect_hyperslab " + what);
+  checkErr(H5Dwrite(ds, mem_type, mem.get(), fspace.get(), H5P_DEFAULT, data), "H5Dwrite " + what);
+}
+
+/// Length of a 1-D dataset.
+hsize_t datasetLength(hid_t ds, const std::string& what) {
+  Hid sp(checkId(H5Dget_space(ds), "H5Dget_space " + what), H5Sclose);
+  hsize_t len = 0;
+  checkErr(H5Sget_simple_extent_dims(sp.get(), &len, nullptr) < 0 ? -1 : 0, "H5Sget_simple_extent_dims " + what);
+  return len;
+}
+
+}  // namespace
+
+namespace {
+
 std::vector<std::string> readStringArrayAttr(hid_t loc, const std::string& name) {
   const std::string what = "attribute '" + name + "'";
   Hid attr(checkId(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "H5Aopen " + what), H5Aclose);
   Hid space(checkId(H5Aget_space(attr.get()), "H5Aget_space " + what), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   checkErr(n < 0 ? -1 : 0, "H5Sget_simple_extent_npoints " + what);
+  if (n == 0) return {};
   Hid type = vlenStringType();
   std::vector<char*> ptrs(static_cast<std::size_t>(n), nullptr);
   checkErr(H5Aread(attr.get(), type.get(), ptrs.data()), "H5Aread " + what);
@@ -416,13 +557,15 @@ void RunWriter::Impl::reopen(const fs::path& outdir, const std::string& stem_, c
   }
   const hid_t root = file.get();
   try {
+    compression = readScalarAttr<std::int32_t>(root, "compression", H5T_NATIVE_INT32);
+    group_names = readStringArrayAttr(root, "group_names");
     Hid g(checkId(H5Gopen2(root, "series", H5P_DEFAULT), "H5Gopen2 /series"), H5Gclose);
     if (readStringArrayAttr(g.get(), "columns") != columns) bad(h5, "its /series columns are not this run's");
     for (const auto& c : columns) {
       series.emplace_back(checkId(H5Dopen2(g.get(), c.c_str(), H5P_DEFAULT), "H5Dopen2 /series/" + c), H5Dclose);
-      Hid sp(checkId(H5Dget_space(series.back().get()), "H5Dget_space /series/" + c), H5Sclose);
-      hsize_t len = 0;
-      checkErr(H5Sget_simple_extent_dims(sp.get(), &len, nullptr) < 0 ? -1 : 0, "H5Sget_simple_extent_dims");
+      Hid type(checkId(H5Dget_type(series.back().get()), "H5Dget_type /series/" + c), H5Tclose);
+      integer_column.push_back(H5Tget_class(type.get()) == H5T_INTEGER);
+      const hsize_t len = datasetLength(series.back().get(), "/series/" + c);
       if (len < series_rows)
         bad(h5, "/series/" + c + " has " + std::to_string(len) + " rows, the checkpoint needs " +
                     std::to_string(series_rows));
@@ -455,6 +598,16 @@ void RunWriter::Impl::reopen(const fs::path& outdir, const std::string& stem_, c
       }
     }
     next_snapshot = snapshots;
+    for (Hid* ds : {&time_ds, &step_ds}) {
+      const std::string name = ds == &time_ds ? "time" : "step";
+      *ds = Hid(checkId(H5Dopen2(root, name.c_str(), H5P_DEFAULT), "H5Dopen2 /" + name), H5Dclose);
+      const hsize_t len = datasetLength(ds->get(), "/" + name);
+      if (len < snapshots)
+        bad(h5, "/" + name + " has " + std::to_string(len) + " entries, the checkpoint needs " +
+                    std::to_string(snapshots));
+      const hsize_t keep = snapshots;
+      checkErr(H5Dset_extent(ds->get(), &keep), "H5Dset_extent /" + name);
+    }
     writeStringAttr(root, "status", "running");
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
@@ -486,20 +639,45 @@ void RunWriter::Impl::reopen(const fs::path& outdir, const std::string& stem_, c
   writeXdmf();
 }
 
+void RunWriter::Impl::createSnapshotIndex() {
+  const hid_t root = file.get();
+  const hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = 64;
+  Hid space = makeSpace(1, &dims, &maxdims);
+  Hid dcpl(checkId(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate"), H5Pclose);
+  checkErr(H5Pset_chunk(dcpl.get(), 1, &chunk), "H5Pset_chunk");
+  time_ds = Hid(checkId(H5Dcreate2(root, "time", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                        "H5Dcreate2 /time"),
+                H5Dclose);
+  writeStringAttr(time_ds.get(), "units", "s");
+  writeStringAttr(time_ds.get(), "description", "simulated time of each snapshot: time[k] is /snapshots/k's time");
+  step_ds = Hid(checkId(H5Dcreate2(root, "step", H5T_STD_I64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                        "H5Dcreate2 /step"),
+                H5Dclose);
+  writeStringAttr(step_ds.get(), "units", "1");
+  writeStringAttr(step_ds.get(), "description", "step number of each snapshot: step[k] is /snapshots/k's step");
+}
+
+void RunWriter::Impl::appendSnapshotIndex(double time, long step) {
+  const hsize_t len = static_cast<hsize_t>(snaps.size());
+  const std::int64_t s = step;
+  appendToDataset(time_ds.get(), len, 1, H5T_NATIVE_DOUBLE, &time, "/time");
+  appendToDataset(step_ds.get(), len, 1, H5T_NATIVE_INT64, &s, "/step");
+}
+
 void RunWriter::Impl::writeSeriesBuffer() {
   const hsize_t n = buffer.empty() ? 0 : buffer[0].size();
   if (n == 0) return;
   const hsize_t new_len = rows_written + n;
-  Hid mem = makeSpace(1, &n);
+  std::vector<std::int64_t> whole;
   for (std::size_t c = 0; c < columns.size(); ++c) {
-    const hid_t ds = series[c].get();
-    const std::string what = " /series/" + columns[c];
-    checkErr(H5Dset_extent(ds, &new_len), "H5Dset_extent" + what);
-    Hid fspace(checkId(H5Dget_space(ds), "H5Dget_space" + what), H5Sclose);
-    checkErr(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &rows_written, nullptr, &n, nullptr),
-             "H5Sselect_hyperslab" + what);
-    checkErr(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem.get(), fspace.get(), H5P_DEFAULT, buffer[c].data()),
-             "H5Dwrite" + what);
+    const std::string what = "/series/" + columns[c];
+    if (integer_column[c]) {
+      // appendSeries checked that these are whole numbers within +-2^53.
+      whole.assign(buffer[c].begin(), buffer[c].end());
+      appendToDataset(series[c].get(), rows_written, n, H5T_NATIVE_INT64, whole.data(), what);
+    } else {
+      appendToDataset(series[c].get(), rows_written, n, H5T_NATIVE_DOUBLE, buffer[c].data(), what);
+    }
   }
   rows_written = new_len;
   for (auto& b : buffer) b.clear();
@@ -628,6 +806,8 @@ void RunWriter::Impl::writeXdmf() {
 
 void RunWriter::Impl::closeHandles() {
   series.clear();
+  time_ds.reset();
+  step_ds.reset();
   snapshots_group.reset();
   const herr_t r = file.reset();
   const bool csv_ok = !csv_file || std::fclose(csv_file.release()) == 0;
@@ -679,6 +859,7 @@ RunWriter RunWriter::reopen(const fs::path& outdir, const std::string& stem,
                             std::size_t snapshots) {
   RunWriter w;
   ErrorPrintingOff quiet;
+  WriteTimer timer(w.impl_->write_seconds);
   try {
     w.impl_->reopen(outdir, stem, series_columns, series_rows, snapshots);
   } catch (...) {
@@ -723,6 +904,11 @@ void RunWriter::appendSeries(const std::vector<double>& row) {
   if (row.size() != w.columns.size())
     throw std::logic_error("RunWriter::appendSeries: row has " + std::to_string(row.size()) +
                            " values but the series has " + std::to_string(w.columns.size()) + " columns");
+  for (std::size_t c = 0; c < row.size(); ++c)
+    if (w.integer_column[c] && !(std::trunc(row[c]) == row[c] && std::abs(row[c]) <= kLargestExactInteger))
+      throw std::logic_error("RunWriter::appendSeries: column '" + w.columns[c] +
+                             "' holds integers, the row gives it " + std::to_string(row[c]));
+  WriteTimer timer(w.write_seconds);
   for (std::size_t c = 0; c < row.size(); ++c) {
     w.buffer[c].push_back(row[c]);
     if (c) w.csv_pending += ',';
@@ -749,6 +935,7 @@ void RunWriter::writeSnapshot(double time, long step, const Particles& p, const 
     throw std::logic_error("RunWriter::writeSnapshot: particle arrays differ in length");
   requireIdsAreIndices(p);
   ErrorPrintingOff quiet;
+  WriteTimer timer(w.write_seconds);
 
   const std::string name = snapshotName(w.next_snapshot++);
   try {
@@ -762,14 +949,30 @@ void RunWriter::writeSnapshot(double time, long step, const Particles& p, const 
     const hsize_t N = n;
     const double* pos = n ? p.pos.data()->data() : nullptr;
     const double* vel = n ? p.vel.data()->data() : nullptr;
-    writeArray(gid, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, 2, pos);
-    writeArray(gid, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, 2, vel);
-    writeArray(gid, "pressure", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, 0, p.pressure.data());
-    writeArray(gid, "number_density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, 0, p.number_density.data());
-    writeArray(gid, "kind", H5T_STD_I8LE, H5T_NATIVE_INT8, N, 0, p.kind.data());
-    writeArray(gid, "free_surface", H5T_STD_U8LE, H5T_NATIVE_UINT8, N, 0, p.free_surface.data());
-    writeArray(gid, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, N, 0, p.id.data());
-    writeArray(gid, "group", H5T_STD_I32LE, H5T_NATIVE_INT32, N, 0, p.group.data());
+    const int z = w.compression;
+    writeArray(gid, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, 2, pos, z, "m", "particle position (x, y)");
+    writeArray(gid, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, 2, vel, z, "m/s", "particle velocity (x, y)");
+    writeArray(gid, "pressure", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, 0, p.pressure.data(), z, "Pa",
+               "pressure (gauge: 0 at the free surface)");
+    writeArray(gid, "number_density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, 0, p.number_density.data(), z, "1",
+               "particle number density n_i (eq 5)");
+    {
+      Hid kind = writeArray(gid, "kind", H5T_STD_I8LE, H5T_NATIVE_INT8, N, 0, p.kind.data(), z, "1",
+                            "what the particle is: legend[kind]");
+      std::vector<std::string> legend;
+      for (Kind k : {Kind::Fluid, Kind::Wall, Kind::Dummy, Kind::Body}) legend.emplace_back(kindName(k));
+      writeStringArrayAttr(kind.get(), "legend", legend);
+    }
+    writeArray(gid, "free_surface", H5T_STD_U8LE, H5T_NATIVE_UINT8, N, 0, p.free_surface.data(), z, "1",
+               "1 on the free surface (eq 13), else 0");
+    writeArray(gid, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, N, 0, p.id.data(), z, "1",
+               "stable particle id (storage order changes)");
+    {
+      Hid group = writeArray(gid, "group", H5T_STD_I32LE, H5T_NATIVE_INT32, N, 0, p.group.data(), z, "1",
+                             "owning wall group or body: legend[group]; -1 free fluid");
+      writeStringArrayAttr(group.get(), "legend", w.group_names);
+    }
+    w.appendSnapshotIndex(time, step);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string(e.what()) + " (file '" + w.h5.string() + "')");
   }
@@ -783,7 +986,18 @@ void RunWriter::setAttribute(const std::string& name, const std::string& value) 
   impl_->requireOpen("setAttribute");
   if (name.empty()) throw std::invalid_argument("RunWriter::setAttribute: empty attribute name");
   ErrorPrintingOff quiet;
+  WriteTimer timer(impl_->write_seconds);
   writeStringAttr(impl_->file.get(), name, value);
+  impl_->flushData();
+}
+
+void RunWriter::setNumberAttribute(const std::string& name, double value) {
+  if (!impl_) throw std::logic_error("RunWriter::setNumberAttribute: moved-from writer");
+  impl_->requireOpen("setNumberAttribute");
+  if (name.empty()) throw std::invalid_argument("RunWriter::setNumberAttribute: empty attribute name");
+  ErrorPrintingOff quiet;
+  WriteTimer timer(impl_->write_seconds);
+  writeScalarAttr(impl_->file.get(), name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value);
   impl_->flushData();
 }
 
@@ -791,6 +1005,7 @@ void RunWriter::flush() {
   if (!impl_) throw std::logic_error("RunWriter::flush: moved-from writer");
   impl_->requireOpen("flush");
   ErrorPrintingOff quiet;
+  WriteTimer timer(impl_->write_seconds);
   impl_->flushData();
   impl_->writeXdmf();
 }
@@ -817,5 +1032,7 @@ std::size_t RunWriter::seriesRows() const {
 }
 
 std::size_t RunWriter::snapshotCount() const { return impl_ ? impl_->snaps.size() : 0; }
+
+double RunWriter::writeSeconds() const { return impl_ ? impl_->write_seconds : 0.0; }
 
 }  // namespace mps2d

@@ -9,8 +9,8 @@
 // ---------------------------------------------------------------------------
 // HDF5 layout (users' contract; scripts/read_run.py reads it)
 // ---------------------------------------------------------------------------
-// /                         root group, attributes (all variable-length UTF-8
-//                           strings, read by h5py as str):
+// /                         root group, attributes (variable-length UTF-8
+//                           strings, read by h5py as str, unless noted):
 //     scene                 full text of the scene file
 //     options               every resolved option, "key = value" one per line
 //     version               program version, e.g. "mps2d 0.1.0"
@@ -21,14 +21,34 @@
 //                           ended comes from a run that was killed.
 //     resumed               (only in a resumed run) one line per resume:
 //                           "at t = T s (step N): COMMAND LINE"
-//     (setAttribute() may add further string attributes.)
+//     compression           int32, the deflate level of the datasets (0: none)
+//     group_names           1-D array of strings: group_names[g] names the
+//                           particle group g ("tank.main", "block.step",
+//                           "wavemaker.piston", "body.barge"); -1 is free fluid
+//     wall_seconds          double [s], written at the end by the runner
+//     write_seconds         double [s], of which spent writing these files
+//     (setAttribute()/setNumberAttribute() may add further attributes.)
+// Every dataset below has a string attribute `units` (UDUNITS style: "m",
+// "m/s", "Pa", "N/m", "rad"; "1" for dimensionless numbers, counts and labels).
+// /time                     1-D double [s], time of each snapshot, in write
+//                           order: time[k] = /snapshots/<k>@time; chunked (64),
+//                           extendible, grows with the snapshots
+// /step                     1-D int64, step number of each snapshot, likewise
 // /series                   group; attribute `columns` = 1-D array of strings,
 //                           the column names in the caller's order (HDF5 lists
 //                           links alphabetically, so use this for the order).
-// /series/<column>          1-D double dataset, chunked (1024), extendible
-//                           without limit, fill value NaN. All columns always
+// /series/<column>          1-D dataset, chunked (1024), extendible without
+//                           limit: double (fill value NaN), or int64 (fill 0)
+//                           for an integer counter column. All columns always
 //                           have the same length = number of rows written; the
-//                           first column is by convention "time".
+//                           first column is by convention "time" and the
+//                           runner's first row is the initial state (t = 0).
+// /bodies                   group (empty without bodies)
+// /bodies/<NAME>            one group per floating body, attributes `model`
+//                           (string) and `group` (int32, its particles' group
+//                           id); one scalar double dataset per geometry or
+//                           mass property (width, height, mass, ...), each
+//                           with its `units`
 // /snapshots                group
 // /snapshots/NNNNNN         one group per writeSnapshot() call, NNNNNN = the
 //                           zero-padded 6-digit index in write order (000000,
@@ -38,15 +58,22 @@
 //                  failure  string, only on the snapshot written when a run
 //                           fails: the reason (that state is not ordinary data)
 //     datasets (N = number of particles, in their current storage order; use
-//     `id` to follow a particle from one snapshot to the next):
+//     `id` to follow a particle from one snapshot to the next; each has
+//     `units` and a one-line `description`):
 //         position          N x 2 double   [m]
 //         velocity          N x 2 double   [m/s]
 //         pressure          N     double   [Pa]
 //         number_density    N     double   (n_i of eq 5)
-//         kind              N     int8     0 fluid, 1 wall, 2 dummy, 3 body
+//         kind              N     int8     0 fluid, 1 wall, 2 dummy, 3 body;
+//                                          attribute `legend` = those names,
+//                                          legend[kind] names the kind
 //         free_surface      N     uint8    1 where eq 13 holds
 //         id                N     int64    stable particle id
-//         group             N     int32    owning wall group / body, -1 = free fluid
+//         group             N     int32    owning wall group / body, -1 = free
+//                                          fluid; attribute `legend` = the
+//                                          root's group_names
+//     With compression > 0 these are chunked (up to 65536 rows a chunk) and
+//     stored with the shuffle and deflate filters; without, contiguous.
 //
 // The file is written with the HDF5 1.8-compatible ("earliest") format and
 // WITHOUT HDF5 file locking, so h5py/ParaView can open it while the run is
@@ -89,15 +116,38 @@
 #include <string>
 #include <vector>
 
+#include "quantity.hpp"
+
 namespace mps2d {
 
 struct Particles;
+
+/// How one series column is stored.
+struct SeriesColumnInfo {
+  std::string unit;      ///< "s", "m", "N/m", ...; "1" for dimensionless numbers and counts
+  bool integer = false;  ///< an integer counter: stored as int64 (values must be whole numbers)
+};
+
+/// A floating body as the file describes it (/bodies/NAME).
+struct BodyMetadata {
+  std::string name;   ///< NAME of [body.NAME]
+  std::string model;  ///< body.NAME.model
+  int group = -1;     ///< group id of its particles
+  std::vector<Quantity> properties;  ///< geometry and mass properties, each with its unit
+};
 
 struct RunMetadata {
   std::string scene_text;       ///< the scene file's full text
   std::string options_text;     ///< every resolved option "key = value" one per line
   std::string program_version;  ///< e.g. "mps2d 0.1.0"
   std::string command_line;
+  /// One per series column, in the columns' order (the constructor checks the count).
+  std::vector<SeriesColumnInfo> series;
+  std::vector<std::string> group_names;  ///< group_names[g] names particle group g
+  std::vector<BodyMetadata> bodies;
+  /// Deflate level 0..9 of the snapshot and series datasets (0: uncompressed,
+  /// contiguous snapshot arrays), with the shuffle filter before deflate.
+  int compression = 0;
 };
 
 class RunWriter {
@@ -111,7 +161,9 @@ class RunWriter {
   /// OUTDIR/STEM.xdmf and OUTDIR/STEM_series.csv; root attributes are written
   /// with status "running", the CSV header line is written, all flushed.
   /// series_columns: names of the per-step time-series columns (first is
-  /// "time"); non-empty, unique, without '/', ',', '"' or control characters.
+  /// "time"); non-empty, unique, without '/', ',', '"' or control characters;
+  /// meta.series holds their units, one per column. meta.compression in 0..9;
+  /// body and property names plain link names (no '/', not empty).
   /// STEM must be a plain file name (no '/', '\\' or ':').
   /// Throws std::invalid_argument for bad columns/stem and std::runtime_error
   /// (message names the path and the reason) if a directory or file cannot be
@@ -127,6 +179,8 @@ class RunWriter {
   /// appends makes the files equal, dataset for dataset and line for line, to
   /// those of a run that was never stopped. (Deleted snapshots leave unused
   /// space in the HDF5 file: the file is larger, its contents the same.)
+  /// /time and /step are cut to `snapshots` entries; snapshots written
+  /// from then on are compressed at the level recorded in the file.
   /// Throws std::runtime_error naming the file if a file is missing, its
   /// series columns or CSV header are not `series_columns`, or it holds
   /// fewer rows or snapshots than asked for.
@@ -143,8 +197,9 @@ class RunWriter {
   RunWriter& operator=(RunWriter&&) noexcept;  ///< closes the target's files first
 
   /// Appends one row of the time series; row.size() must equal the number of
-  /// columns, else std::logic_error (nothing is appended). May flush (see
-  /// Durability above).
+  /// columns, else std::logic_error (nothing is appended); so must a value of
+  /// an integer column that is not a whole number within +-2^53. May flush
+  /// (see Durability above).
   void appendSeries(const std::vector<double>& row);
 
   /// Writes /snapshots/NNNNNN for the particles as stored now, flushes the
@@ -158,6 +213,8 @@ class RunWriter {
   /// Sets (creates or replaces) a root string attribute, e.g. "status", and
   /// flushes the file so the new value is on disk.
   void setAttribute(const std::string& name, const std::string& value);
+  /// Same for a double attribute (e.g. "wall_seconds").
+  void setNumberAttribute(const std::string& name, double value);
 
   /// Writes buffered series rows, H5Fflush, CSV flush, rewrites the XDMF.
   void flush();
@@ -173,6 +230,9 @@ class RunWriter {
   const std::vector<std::string>& seriesColumns() const;
   std::size_t seriesRows() const;     ///< rows appended so far (written or buffered)
   std::size_t snapshotCount() const;  ///< snapshots written so far
+  /// Wall time this writer has spent in appendSeries, writeSnapshot, flush,
+  /// setAttribute and reopen (HDF5, CSV and XDMF together) [s].
+  double writeSeconds() const;
 
  private:
   RunWriter();

@@ -167,6 +167,7 @@ std::vector<std::string> readStringArrayAttr(hid_t f, const std::string& obj, co
   if (a.id < 0) return {};
   H5 sp(H5Aget_space(a.id), H5Sclose);
   const auto n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp.id));
+  if (n == 0) return {};
   H5 mt(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mt.id, H5T_VARIABLE);
   H5Tset_cset(mt.id, H5T_CSET_UTF8);
@@ -209,6 +210,7 @@ RunMetadata meta() {
   m.options_text = "domain.width = 1\nfluid.density = 1000\n";
   m.program_version = "mps2d 0.1.0";
   m.command_line = "mps2d run scene.ini --out 'my dir'";
+  m.series = {{"s", false}, {"J/m", false}, {"m", false}};  // kColumns
   return m;
 }
 
@@ -438,7 +440,9 @@ TEST(RunWriter, RoundTrip) {
 
 TEST(RunWriter, StatusIsRunningUntilSetAndEmptySnapshotWorks) {
   TempDir tmp;
-  RunWriter w(tmp.path(), "s", meta(), {"time"});
+  RunMetadata m = meta();
+  m.series.resize(1);
+  RunWriter w(tmp.path(), "s", m, {"time"});
   {
     hid_t fid = openFileWhileWriting(w.h5Path());  // readable while the writer is open
     ASSERT_GE(fid, 0);
