@@ -33,6 +33,23 @@ void noteFixedStepCourant(const Simulation& sim, const StepReport& r, const Simu
   sum.fixed_step_courant = std::max(sum.fixed_step_courant, c);
 }
 
+/// The run's own series columns (seriesRow's first values), their units and
+/// which are integer counters.
+struct CoreColumn {
+  const char* name;
+  const char* unit;
+  bool integer;
+};
+constexpr CoreColumn kCoreColumns[] = {
+    {"time", "s", false},           {"dt", "s", false},
+    {"cg_iterations", "1", true},   {"cg_residual", "1", false},
+    {"max_speed", "m/s", false},    {"kinetic_energy", "J/m", false},
+    {"potential_energy", "J/m", false}, {"n_fluid", "1", true},
+    {"n_wall", "1", true},          {"n_dummy", "1", true},
+    {"n_body", "1", true},          {"n_free_surface", "1", true},
+    {"collisions", "1", true},      {"courant", "1", false},
+    {"energy_gain", "1", false}};
+
 /// The series columns: the run's own, then NAME_COLUMN per body (barge_x,
 /// barge_theta), gauge_NAME and probe_NAME. The separator is '_' because
 /// numpy.genfromtxt(names=True) deletes '.' from a header (barge.x would read
@@ -41,9 +58,8 @@ void noteFixedStepCourant(const Simulation& sim, const StepReport& r, const Simu
 /// bad input, refused before anything is written.
 std::vector<std::string> seriesColumns(const SceneDescription& d, const BuiltScene& built) {
   const Simulation& sim = *built.sim;
-  std::vector<std::string> c = {"time", "dt", "cg_iterations", "cg_residual", "max_speed", "kinetic_energy",
-                                "potential_energy", "n_fluid", "n_wall", "n_dummy", "n_body", "n_free_surface",
-                                "collisions", "courant", "energy_gain"};
+  std::vector<std::string> c;
+  for (const auto& k : kCoreColumns) c.push_back(k.name);
   std::vector<std::string> from(c.size(), "the run");
   for (const auto& b : sim.bodies())
     for (const auto& k : b->seriesColumns()) {
@@ -64,6 +80,54 @@ std::vector<std::string> seriesColumns(const SceneDescription& d, const BuiltSce
         throw InputError(d.path + ": " + from[j] + " and " + from[i] + " both make the series column '" + c[i] +
                          "': rename one of them");
   return c;
+}
+
+/// Units of seriesColumns(), in its order.
+std::vector<SeriesColumnInfo> seriesInfo(const BuiltScene& built) {
+  std::vector<SeriesColumnInfo> c;
+  for (const auto& k : kCoreColumns) c.push_back({k.unit, k.integer});
+  for (const auto& b : built.sim->bodies()) {
+    const auto units = b->seriesUnits();
+    if (units.size() != b->seriesColumns().size())
+      throw std::logic_error("body '" + b->name() + "' gives " + std::to_string(units.size()) + " units for " +
+                             std::to_string(b->seriesColumns().size()) + " series columns");
+    for (const auto& u : units) c.push_back({u, false});
+  }
+  for (std::size_t i = 0; i < built.gauges.size(); ++i) c.push_back({"m", false});  // elevation
+  for (std::size_t i = 0; i < built.probes.size(); ++i) c.push_back({"Pa", false});
+  return c;
+}
+
+/// The state before the first step, as a report: no step taken (dt, CG
+/// iterations and residual, collisions, Courant number, energy gain 0).
+StepReport initialReport(const Simulation& sim) {
+  StepReport r;
+  r.time = sim.time();
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.role[i] == Role::Fluid) r.max_speed = std::max(r.max_speed, p.vel[i].norm());
+    r.free_surface += p.free_surface[i];
+  }
+  return r;
+}
+
+RunMetadata runMetadata(const SceneDescription& d, const BuiltScene& built, const RunControl& ctl) {
+  RunMetadata m;
+  m.scene_text = d.text;
+  m.options_text = d.resolvedOptions();
+  m.program_version = std::string("mps2d ") + kVersion;
+  m.command_line = ctl.command_line;
+  m.series = seriesInfo(built);
+  m.group_names = built.group_names;
+  for (const auto& b : built.sim->bodies()) {
+    const std::string g = "body." + b->name();
+    const auto it = std::find(built.group_names.begin(), built.group_names.end(), g);
+    m.bodies.push_back({b->name(), b->model(),
+                        it == built.group_names.end() ? -1 : static_cast<int>(it - built.group_names.begin()),
+                        b->properties()});
+  }
+  m.compression = d.output.compression;
+  return m;
 }
 
 struct KindCounts {
@@ -165,16 +229,18 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   loop.next_snapshot = d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time;  // snapshot 1
   if (ctl.resume) loop = checkpoint.restore(resume_from, sim, ctl.command_line);
 
-  RunMetadata meta{d.text, d.resolvedOptions(), std::string("mps2d ") + kVersion, ctl.command_line};
   RunWriter out = ctl.resume ? reopenOutput(outdir, d.output.stem, seriesColumns(d, built), loop)
-                             : RunWriter(outdir, d.output.stem, meta, seriesColumns(d, built));
+                             : RunWriter(outdir, d.output.stem, runMetadata(d, built, ctl), seriesColumns(d, built));
   sum.h5 = out.h5Path();
   sum.xdmf = out.xdmfPath();
   sum.csv = out.csvPath();
 
   const double t0 = omp_get_wtime();
   const KindCounts counts = countKinds(sim.particles());
-  if (!ctl.resume) out.writeSnapshot(sim.time(), 0, sim.particles());
+  if (!ctl.resume) {
+    out.appendSeries(seriesRow(built, initialReport(sim), counts));  // row 0: t = 0
+    out.writeSnapshot(sim.time(), 0, sim.particles());
+  }
   sum.cg_iterations = loop.cg_iterations;
   auto takeCheckpoint = [&] {
     loop.cg_iterations = sum.cg_iterations;
@@ -243,9 +309,9 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   sum.sim_time = sim.time();
   sum.wall_seconds = omp_get_wtime() - t0 + loop.wall_seconds;
   sum.phases = sim.phaseTimes();
-  std::ostringstream perf;
-  perf << sum.wall_seconds;
-  out.setAttribute("wall_seconds", perf.str());
+  out.setNumberAttribute("wall_seconds", sum.wall_seconds);
+  // This invocation's share (a resumed run's earlier part is not counted).
+  out.setNumberAttribute("write_seconds", out.writeSeconds());
   out.close();
   return sum;
 }

@@ -120,6 +120,9 @@ void declareOutput(po::options_description& d) {
                     "simulated time between checkpoints OUTDIR/STEM.checkpoint (0: none; one is always written on "
                     "SIGINT/SIGTERM)");
   addOption<double>(d, "output", "checkpoint_wall_interval", 600.0, "s", "wall-clock time between checkpoints (0: none)");
+  addOption<int>(d, "output", "compression", 0, "",
+                 "HDF5 deflate level of the snapshot and series datasets, 0 (off: contiguous) to 9, with the "
+                 "shuffle filter; 1 makes the file about X % smaller for Y % more write time (README)");
 }
 
 void declareMotion(po::options_description& d, const std::string& pre) {
@@ -178,16 +181,6 @@ void declareGlobal(po::options_description& d) {
   declareTime(d);
   declareHealth(d);
   declareOutput(d);
-}
-
-std::string anyToString(const boost::any& a) {
-  std::ostringstream s;
-  if (auto p = boost::any_cast<double>(&a)) s << *p;
-  else if (auto p = boost::any_cast<int>(&a)) s << *p;
-  else if (auto p = boost::any_cast<bool>(&a)) s << (*p ? "true" : "false");
-  else if (auto p = boost::any_cast<std::string>(&a)) s << *p;
-  else s << "?";
-  return s.str();
 }
 
 /// Raw "key = value" pairs of a config text, in order (no checking).
@@ -254,7 +247,7 @@ void checkGeometry(const SceneDescription& d, const OptionSource& src);
 
 std::string SceneDescription::resolvedOptions() const {
   std::ostringstream s;
-  for (const auto& [k, v] : vm) s << k << " = " << anyToString(v.value()) << "\n";
+  for (const auto& [k, v] : vm) s << k << " = " << optionValueText(v.value()) << "\n";
   return s.str();
 }
 
@@ -372,6 +365,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   d.output.stem = getOption<std::string>(vm, "output", "stem");
   d.output.checkpoint_interval = getInRange<double>(vm, src, "output", "checkpoint_interval", 0.0, 1e7);
   d.output.checkpoint_wall_interval = getInRange<double>(vm, src, "output", "checkpoint_wall_interval", 0.0, 1e9);
+  d.output.compression = getInRange<int>(vm, src, "output", "compression", 0, 9);
   if (d.output.stem.empty() || d.output.stem.find('/') != std::string::npos)
     badValue(src, "output.stem", d.output.stem, "must be a plain file name");
 
@@ -802,6 +796,7 @@ struct SolidBuilder {
   const SceneDescription& d;
   const std::atomic<bool>* stop;
   int group = 0;
+  std::vector<std::string> group_names = {};  ///< [g] names group g
 
   void addDriverIfMoving(const std::string& pre, const std::vector<std::size_t>& idx) {
     const auto& vm = d.vm;
@@ -896,6 +891,7 @@ struct SolidBuilder {
       }
     linkDummies(idx);
     addDriverIfMoving(pre, idx);
+    group_names.push_back(pre);
     ++group;
   }
 
@@ -915,6 +911,7 @@ struct SolidBuilder {
       }
     linkDummies(idx);
     addDriverIfMoving(pre, idx);
+    group_names.push_back(pre);
     ++group;
   }
 };
@@ -928,7 +925,8 @@ BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) 
   SolidBuilder sb{p, drivers, d, stop};
   for (const auto& t : d.tanks) sb.tank(t);
   for (const auto& b : d.blocks) sb.block(b);
-  flume::addWavemakers(d, p, sb.group, drivers);
+  flume::addWavemakers(d, p, sb.group, drivers);  // one group each, in order
+  for (const auto& w : d.wavemakers) sb.group_names.push_back("wavemaker." + w);
   const OptionSource src{d.path};
   std::vector<std::unique_ptr<FloatingBody>> made_bodies;
   for (const auto& b : d.bodies) {
@@ -936,7 +934,11 @@ BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) 
     bodies::BodyBuildContext ctx{p, d.vm, src, d.sim.l0, d.sim.re_n, getOption<double>(d.vm, "fluid", "density"),
                                  sb.group++};
     made_bodies.push_back(bodies::buildBody(b, "body." + b, ctx));
+    sb.group_names.push_back("body." + b);
   }
+  if (sb.group_names.size() != static_cast<std::size_t>(sb.group))
+    throw std::logic_error("buildScene: " + std::to_string(sb.group) + " particle groups but " +
+                           std::to_string(sb.group_names.size()) + " group names");
 
   // Water lattice, skipping points that overlap a solid or another block.
   const double l0 = d.sim.l0;
@@ -1000,6 +1002,7 @@ BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) 
 
   checkStop(stop);
   BuiltScene out;
+  out.group_names = std::move(sb.group_names);
   out.sim = std::make_unique<Simulation>(s, std::move(p));
   for (auto& dr : drivers) out.sim->addDriver(std::move(dr));
   for (auto& b : made_bodies) out.sim->addBody(std::move(b));

@@ -24,6 +24,7 @@ struct OutputSettings {
   std::string stem = "run";
   double checkpoint_interval = 0.0;         ///< simulated time between checkpoints [s]; 0: none
   double checkpoint_wall_interval = 600.0;  ///< wall time between checkpoints [s]; 0: none
+  int compression = 0;                      ///< HDF5 deflate level 0..9 (0: off)
 };
 
 /// A parsed, validated scene, before any particle is made.
@@ -36,7 +37,8 @@ struct SceneDescription {
   OutputSettings output;
   std::vector<std::string> tanks, blocks, waters, bodies;  ///< instance names in file order
   std::vector<std::string> wavemakers, absorbers, gauges, probes;  ///< the flume's (app/flume_scene.hpp)
-  /// Every resolved option as "key = value", sorted by key.
+  /// Every resolved option as "key = value", sorted by key (optionValueText
+  /// in core/options.hpp gives the values).
   std::string resolvedOptions() const;
 };
 
@@ -78,6 +80,9 @@ struct BuiltScene {
   std::unique_ptr<Simulation> sim;
   std::vector<WaveGauge> gauges;      ///< series columns gauge_NAME [m]
   std::vector<PressureProbe> probes;  ///< series columns probe_NAME [Pa]
+  /// group_names[g] names particle group g: "tank.NAME", "block.NAME",
+  /// "wavemaker.NAME", "body.NAME" (Particles::group; -1 is free fluid).
+  std::vector<std::string> group_names;
 };
 /// Building was stopped through `stop` (SIGINT, SIGTERM); nothing was made.
 class BuildInterrupted : public std::runtime_error {

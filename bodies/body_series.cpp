@@ -10,6 +10,28 @@ std::vector<std::string> rigidSeriesColumns(const Restraints& restraints, bool h
   return c;
 }
 
+std::vector<std::string> rigidSeriesUnits(const Restraints& restraints, bool hinged) {
+  std::vector<std::string> u{"m", "m", "rad", "m/s", "m/s", "rad/s", "N/m", "N/m", "N m/m"};
+  if (!restraints.empty()) u.insert(u.end(), {"N/m", "N/m", "N m/m"});
+  if (hinged) u.insert(u.end(), {"N/m", "N/m"});
+  for (auto& k : restraints.seriesUnits()) u.push_back(std::move(k));
+  return u;
+}
+
+std::vector<Quantity> rigidProperties(const RigidBody& b) {
+  const RectangleSpec& s = b.spec();
+  return {{"width", s.width, "m"},
+          {"height", s.height, "m"},
+          {"initial_x", s.centre.x(), "m"},
+          {"initial_y", s.centre.y(), "m"},
+          {"initial_angle", s.angle, "rad"},
+          {"density", s.density, "kg/m^3"},
+          {"mass", b.mass(), "kg/m"},
+          {"inertia", b.inertia(), "kg m^2/m"},
+          {"lattice_inertia", b.latticeInertia(), "kg m^2/m"},
+          {"particles", static_cast<double>(b.particles().size()), "1"}};
+}
+
 void appendRigidSeries(std::vector<double>& row, const RigidState& s, const Load& hydro, const Restraints& restraints,
                        const std::optional<Vec2>& hinge_reaction) {
   row.insert(row.end(), {s.centre.x(), s.centre.y(), s.angle, s.velocity.x(), s.velocity.y(), s.angular_velocity,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bodies/restraints.hpp"
+#include "bodies/rigid_body.hpp"
 #include "core/floating_body.hpp"
 
 namespace mps2d::bodies {
@@ -17,6 +18,14 @@ namespace mps2d::bodies {
 /// x y theta vx vy omega Fx Fy Mz [Rx Ry Rz] [hinge_Fx hinge_Fy] [mooring1_T ...]:
 /// [m] [rad] [m/s] [rad/s] [N/m] [N m/m] [N/m] [N/m].
 std::vector<std::string> rigidSeriesColumns(const Restraints& restraints, bool hinged);
+/// The units of rigidSeriesColumns, in its order.
+std::vector<std::string> rigidSeriesUnits(const Restraints& restraints, bool hinged);
+
+/// Geometry and mass properties of the rigid rectangle (per unit depth):
+/// width, height [m], initial_x, initial_y [m], initial_angle [rad],
+/// density [kg/m^3], mass [kg/m], inertia (I_zz about the centroid) [kg m^2/m],
+/// lattice_inertia [kg m^2/m], particles (count) [1].
+std::vector<Quantity> rigidProperties(const RigidBody& b);
 
 /// The restraint columns (their load and own columns at state s) are
 /// written when `restraints` is not empty, the hinge columns when

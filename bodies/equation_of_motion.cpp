@@ -116,6 +116,10 @@ std::vector<std::string> EquationOfMotionBody::seriesColumns() const {
   return rigidSeriesColumns(restraints_, constraints_.hinged());
 }
 
+std::vector<std::string> EquationOfMotionBody::seriesUnits() const {
+  return rigidSeriesUnits(restraints_, constraints_.hinged());
+}
+
 void EquationOfMotionBody::appendSeries(std::vector<double>& row) const {
   appendRigidSeries(row, body_.state(), hydro_, restraints_,
                     constraints_.hinged() ? std::optional<Vec2>(reaction_) : std::nullopt);

@@ -31,6 +31,7 @@
 #include <memory>
 #include <string>
 
+#include "bodies/body_series.hpp"
 #include "bodies/constraints.hpp"
 #include "bodies/hull_pressure.hpp"
 #include "bodies/restraints.hpp"
@@ -53,7 +54,9 @@ class EquationOfMotionBody final : public FloatingBody {
   void endStep(BodyStepContext& ctx) override;
   const RigidState& state() const override { return body_.state(); }
   std::vector<std::string> seriesColumns() const override;
+  std::vector<std::string> seriesUnits() const override;
   void appendSeries(std::vector<double>& row) const override;
+  std::vector<Quantity> properties() const override { return rigidProperties(body_); }
   void saveState(std::vector<double>& out) const override;
   void restoreState(const std::vector<double>& in) override;
 

@@ -81,6 +81,10 @@ std::vector<std::string> PassiveSolidBody::seriesColumns() const {
   return rigidSeriesColumns(restraints_, constraints_.hinged());
 }
 
+std::vector<std::string> PassiveSolidBody::seriesUnits() const {
+  return rigidSeriesUnits(restraints_, constraints_.hinged());
+}
+
 void PassiveSolidBody::appendSeries(std::vector<double>& row) const {
   appendRigidSeries(row, body_.state(), hydro_, restraints_,
                     constraints_.hinged() ? std::optional<Vec2>(reaction_) : std::nullopt);

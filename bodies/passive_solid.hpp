@@ -32,6 +32,7 @@
 // the impulse per step the projection onto rotation about the hinge applied.
 #include <string>
 
+#include "bodies/body_series.hpp"
 #include "bodies/constraints.hpp"
 #include "bodies/restraints.hpp"
 #include "bodies/rigid_body.hpp"
@@ -50,7 +51,9 @@ class PassiveSolidBody final : public FloatingBody {
   void endStep(BodyStepContext& ctx) override;
   const RigidState& state() const override { return body_.state(); }
   std::vector<std::string> seriesColumns() const override;
+  std::vector<std::string> seriesUnits() const override;
   void appendSeries(std::vector<double>& row) const override;
+  std::vector<Quantity> properties() const override { return rigidProperties(body_); }
   void saveState(std::vector<double>& out) const override;
   void restoreState(const std::vector<double>& in) override;
 

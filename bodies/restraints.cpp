@@ -65,6 +65,13 @@ std::vector<std::string> Restraints::seriesColumns() const {
   return c;
 }
 
+std::vector<std::string> Restraints::seriesUnits() const {
+  std::vector<std::string> u;
+  for (const auto& r : list_)
+    for (auto& k : r->seriesUnits()) u.push_back(std::move(k));
+  return u;
+}
+
 void Restraints::appendSeries(const RigidState& s, std::vector<double>& row) const {
   for (const auto& r : list_) r->appendSeries(s, row);
 }

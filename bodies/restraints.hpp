@@ -34,6 +34,7 @@ class Restraint {
   /// Time-series columns of this restraint beyond the summed load (a
   /// mooring line's tension), and their values at state s.
   virtual std::vector<std::string> seriesColumns() const { return {}; }
+  virtual std::vector<std::string> seriesUnits() const { return {}; }  ///< one per seriesColumns()
   virtual void appendSeries(const RigidState& /*s*/, std::vector<double>& /*row*/) const {}
 };
 
@@ -73,6 +74,7 @@ class TensionLine final : public Restraint {
   /// Current length |b - a| [m].
   double length(const RigidState& s) const;
   std::vector<std::string> seriesColumns() const override { return {column_}; }
+  std::vector<std::string> seriesUnits() const override { return {"N/m"}; }
   void appendSeries(const RigidState& s, std::vector<double>& row) const override { row.push_back(tension(s)); }
 
  private:
@@ -108,6 +110,7 @@ class Restraints {
   Load load(const RigidState& s) const;
   /// Every restraint's own columns, in the order they were added.
   std::vector<std::string> seriesColumns() const;
+  std::vector<std::string> seriesUnits() const;  ///< in the order of seriesColumns()
   void appendSeries(const RigidState& s, std::vector<double>& row) const;
 
  private:

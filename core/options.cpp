@@ -4,7 +4,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <limits>
+#include <type_traits>
 #include <typeinfo>
 
 namespace mps2d {
@@ -44,6 +46,57 @@ void requireFinite(const po::variables_map& vm, const OptionSource& src) {
     const auto* v = boost::any_cast<double>(&value.value());
     if (v && !std::isfinite(*v)) badValue(src, key, *v, "must be a finite number");
   }
+}
+
+namespace {
+
+std::string doubleText(double v) {
+  char buf[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v || std::isnan(v)) break;
+  }
+  return buf;
+}
+
+template <class T>
+bool scalarText(const boost::any& a, std::string& out) {
+  const T* p = boost::any_cast<T>(&a);
+  if (!p) return false;
+  if constexpr (std::is_same_v<T, double> || std::is_same_v<T, float>) out = doubleText(static_cast<double>(*p));
+  else if constexpr (std::is_same_v<T, bool>) out = *p ? "true" : "false";
+  else if constexpr (std::is_same_v<T, std::string>) out = *p;
+  else out = std::to_string(*p);
+  return true;
+}
+
+template <class T>
+bool vectorText(const boost::any& a, std::string& out) {
+  const auto* p = boost::any_cast<std::vector<T>>(&a);
+  if (!p) return false;
+  out.clear();
+  for (const T& v : *p) {
+    std::string one;
+    scalarText<T>(boost::any(v), one);
+    out += (out.empty() ? "" : ", ") + one;
+  }
+  return true;
+}
+
+template <class... T>
+bool anyOf(const boost::any& a, std::string& out) {
+  return (scalarText<T>(a, out) || ...) || (vectorText<T>(a, out) || ...);
+}
+
+}  // namespace
+
+std::string optionValueText(const boost::any& value) {
+  std::string out;
+  if (anyOf<double, float, int, long, long long, unsigned, unsigned long, unsigned long long, short, unsigned short,
+            bool, std::string>(value, out))
+    return out;
+  throw std::logic_error(std::string("optionValueText: an option of C++ type '") + value.type().name() +
+                         "' has no text form; add the type to optionValueText (core/options.cpp)");
 }
 
 std::string conversionError(const po::options_description& desc, const std::string& file, const std::string& key,

@@ -108,6 +108,15 @@ void requireFinite(const po::variables_map& vm, const OptionSource& src);
 std::string conversionError(const po::options_description& desc, const std::string& file, const std::string& key,
                             const std::string& value);
 
+/// The text of an option's value as the run records it (HDF5 `options`,
+/// checkpoints): a double with the fewest significant digits, at least 6
+/// (so 0.1 is "0.1"), that read back give the same double; integers of
+/// every width and signedness; bool as true/false; strings as they are;
+/// vectors of those as their elements joined by ", ". Throws
+/// std::logic_error naming the C++ type for any other type, so a key of a
+/// new type cannot be recorded as an unreadable placeholder.
+std::string optionValueText(const boost::any& value);
+
 /// Reads `prefix.key` and checks it is one of `names`.
 std::string getChoice(const po::variables_map& vm, const OptionSource& src, const std::string& prefix,
                       const std::string& key, const std::vector<std::string>& names);
