@@ -14,10 +14,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -679,4 +681,295 @@ TEST(RunWriter, MoveKeepsTheFileOpen) {
   ASSERT_GE(fid, 0);
   H5 f(fid, H5Fclose);
   expectSeries(fid, 2);
+}
+
+// ============================================================== self-describing file (issue 11)
+
+namespace {
+
+/// Layout and filters of a dataset: {layout, filter ids, deflate level or -1}.
+struct Storage {
+  H5D_layout_t layout = H5D_LAYOUT_ERROR;
+  std::vector<H5Z_filter_t> filters;
+  int deflate_level = -1;
+};
+
+Storage storageOf(hid_t f, const std::string& path) {
+  Storage s;
+  H5 ds(H5Dopen2(f, path.c_str(), H5P_DEFAULT), H5Dclose);
+  EXPECT_GE(ds.id, 0) << path;
+  if (ds.id < 0) return s;
+  H5 dcpl(H5Dget_create_plist(ds.id), H5Pclose);
+  s.layout = H5Pget_layout(dcpl.id);
+  const int n = H5Pget_nfilters(dcpl.id);
+  for (int i = 0; i < n; ++i) {
+    unsigned flags = 0, cd[8] = {};
+    std::size_t ncd = 8;
+    char name[64];
+    const H5Z_filter_t id = H5Pget_filter2(dcpl.id, static_cast<unsigned>(i), &flags, &ncd, cd, sizeof name, name, nullptr);
+    s.filters.push_back(id);
+    if (id == H5Z_FILTER_DEFLATE && ncd > 0) s.deflate_level = static_cast<int>(cd[0]);
+  }
+  return s;
+}
+
+H5T_class_t typeClass(hid_t f, const std::string& path, std::size_t* size = nullptr) {
+  H5 ds(H5Dopen2(f, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.id < 0) return H5T_NO_CLASS;
+  H5 t(H5Dget_type(ds.id), H5Tclose);
+  if (size) *size = H5Tget_size(t.id);
+  return H5Tget_class(t.id);
+}
+
+/// Raw bytes of a dataset in its native type.
+std::string rawBytes(hid_t f, const std::string& path) {
+  H5 ds(H5Dopen2(f, path.c_str(), H5P_DEFAULT), H5Dclose);
+  EXPECT_GE(ds.id, 0) << path;
+  if (ds.id < 0) return {};
+  H5 ft(H5Dget_type(ds.id), H5Tclose);
+  H5 mt(H5Tget_native_type(ft.id, H5T_DIR_DEFAULT), H5Tclose);
+  H5 sp(H5Dget_space(ds.id), H5Sclose);
+  const auto n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp.id));
+  std::string b(n * H5Tget_size(mt.id), '\0');
+  if (n > 0) {
+    EXPECT_GE(H5Dread(ds.id, mt.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, b.data()), 0) << path;
+  }
+  return b;
+}
+
+H5T_class_t attributeClass(hid_t f, const std::string& obj, const std::string& name) {
+  H5 a(H5Aopen_by_name(f, obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (a.id < 0) return H5T_NO_CLASS;
+  H5 t(H5Aget_type(a.id), H5Tclose);
+  return H5Tget_class(t.id);
+}
+
+const std::vector<std::string> kCountColumns = {"time", "cg_iterations", "force"};
+
+RunMetadata describedMeta() {
+  RunMetadata m = meta();
+  m.series = {{"s", false}, {"1", true}, {"N/m", false}};  // kCountColumns
+  m.group_names = {"tank.main", "body.barge"};
+  m.bodies = {{"barge", "passive_solid", 1, {{"width", 0.2, "m"}, {"mass", 12.5, "kg/m"}}}};
+  return m;
+}
+
+const char* const kSnapshotDatasets[] = {"position", "velocity", "pressure", "number_density",
+                                         "kind",     "free_surface", "id",    "group"};
+
+/// `n` particles of every kind with values that are not all alike.
+Particles manyParticles(std::size_t n) {
+  Particles p;
+  const Kind kinds[] = {Kind::Wall, Kind::Dummy, Kind::Body};
+  const std::size_t solids = n / 10;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = 0.01 * static_cast<double>(i % 300), y = 0.01 * static_cast<double>(i / 300);
+    if (i < solids)
+      p.add(kinds[i % 3], Role::Boundary, Vec2(x, y), Vec2(0, 0), 1000.0, static_cast<std::int32_t>(i % 2));
+    else
+      p.add(Kind::Fluid, Role::Fluid, Vec2(x, y), Vec2(std::sin(0.1 * double(i)), std::cos(0.3 * double(i))), 1000.0, -1);
+    p.pressure[i] = 9810.0 * (3.0 - y) + 1e-3 * std::sin(double(i));
+    p.number_density[i] = 6.1 + 0.01 * std::cos(double(i));
+    p.free_surface[i] = static_cast<std::uint8_t>(i % 97 == 0);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(RunWriter, UnitsLegendsBodiesAndIntegerColumns) {
+  TempDir tmp;
+  const Particles p = makeParticles();
+  {
+    RunWriter w(tmp.path(), "d", describedMeta(), kCountColumns);
+    w.appendSeries({0.0, 0.0, 1.5});
+    w.appendSeries({0.001, 46.0, -2.25});
+    w.appendSeries({0.002, 9007199254740992.0, 0.0});  // 2^53: still exact
+    w.writeSnapshot(0.0, 0, p);
+  }
+  hid_t fid = openFile(tmp.path() / "d.h5");
+  ASSERT_GE(fid, 0);
+  H5 f(fid, H5Fclose);
+  // Series: units on every column, the counter stored as int64 with exact values.
+  const std::vector<std::string> units = {"s", "1", "N/m"};
+  for (std::size_t c = 0; c < kCountColumns.size(); ++c)
+    EXPECT_EQ(readStringAttr(fid, "/series/" + kCountColumns[c], "units"), units[c]) << kCountColumns[c];
+  const auto it = readDataset<std::int64_t>(fid, "/series/cg_iterations", H5T_NATIVE_INT64, H5T_INTEGER);
+  EXPECT_EQ(it, (std::vector<std::int64_t>{0, 46, 9007199254740992LL}));
+  EXPECT_EQ(readDoubles(fid, "/series/force"), (std::vector<double>{1.5, -2.25, 0.0}));
+  EXPECT_EQ(readCsv(tmp.path() / "d_series.csv", nullptr)[1][1], 46.0);
+  // Snapshot datasets: units and a description each.
+  const std::map<std::string, std::string> want = {{"position", "m"},     {"velocity", "m/s"}, {"pressure", "Pa"},
+                                                   {"number_density", "1"}, {"kind", "1"},      {"free_surface", "1"},
+                                                   {"id", "1"},             {"group", "1"}};
+  for (const char* d : kSnapshotDatasets) {
+    const std::string path = std::string("/snapshots/000000/") + d;
+    EXPECT_EQ(readStringAttr(fid, path, "units"), want.at(d)) << d;
+    EXPECT_FALSE(readStringAttr(fid, path, "description").empty()) << d;
+  }
+  // Legends: kind values and group ids to names.
+  const auto kind_legend = readStringArrayAttr(fid, "/snapshots/000000/kind", "legend");
+  ASSERT_EQ(kind_legend.size(), 4u);
+  for (Kind k : {Kind::Fluid, Kind::Wall, Kind::Dummy, Kind::Body})
+    EXPECT_EQ(kind_legend[static_cast<std::size_t>(k)], mps2d::kindName(k));
+  EXPECT_EQ(kind_legend, (std::vector<std::string>{"fluid", "wall", "dummy", "body"}));
+  EXPECT_EQ(readStringArrayAttr(fid, "/snapshots/000000/group", "legend"),
+            (std::vector<std::string>{"tank.main", "body.barge"}));
+  EXPECT_EQ(readStringArrayAttr(fid, "/", "group_names"), (std::vector<std::string>{"tank.main", "body.barge"}));
+  // Bodies: model, group id, properties with units.
+  EXPECT_EQ(readStringAttr(fid, "/bodies/barge", "model"), "passive_solid");
+  EXPECT_EQ(readScalarAttr<std::int32_t>(fid, "/bodies/barge", "group", H5T_NATIVE_INT32), 1);
+  EXPECT_EQ(readDoubles(fid, "/bodies/barge/width"), (std::vector<double>{0.2}));
+  EXPECT_EQ(readDoubles(fid, "/bodies/barge/mass"), (std::vector<double>{12.5}));
+  EXPECT_EQ(readStringAttr(fid, "/bodies/barge/width", "units"), "m");
+  EXPECT_EQ(readStringAttr(fid, "/bodies/barge/mass", "units"), "kg/m");
+  EXPECT_EQ(readScalarAttr<std::int32_t>(fid, "/", "compression", H5T_NATIVE_INT32), 0);
+}
+
+TEST(RunWriter, IntegerColumnRefusesFractionsAndNaN) {
+  TempDir tmp;
+  RunWriter w(tmp.path(), "i", describedMeta(), kCountColumns);
+  EXPECT_THROW(w.appendSeries({0.0, 2.5, 0.0}), std::logic_error);
+  EXPECT_THROW(w.appendSeries({0.0, std::nan(""), 0.0}), std::logic_error);
+  EXPECT_THROW(w.appendSeries({0.0, 1.8e16, 0.0}), std::logic_error);  // beyond 2^53
+  EXPECT_EQ(w.seriesRows(), 0u);
+  w.appendSeries({0.0, -3.0, std::nan("")});  // NaN is fine in a double column
+  EXPECT_EQ(w.seriesRows(), 1u);
+}
+
+TEST(RunWriter, TimeAndStepDatasetsFollowTheSnapshotsAndReopen) {
+  TempDir tmp;
+  const Particles p = makeParticles();
+  const std::vector<std::pair<double, long>> snaps = {{0.0, 0}, {0.05, 50}, {0.1, 100}};
+  {
+    RunWriter w(tmp.path(), "t", describedMeta(), kCountColumns);
+    w.appendSeries({0.0, 0.0, 0.0});
+    for (const auto& [t, s] : snaps) w.writeSnapshot(t, s, p);
+    // While the run goes on, /time is on disk with the snapshots.
+    hid_t fid = openFileWhileWriting(w.h5Path());
+    ASSERT_GE(fid, 0);
+    H5 f(fid, H5Fclose);
+    EXPECT_EQ(readDoubles(fid, "/time"), (std::vector<double>{0.0, 0.05, 0.1}));
+  }
+  {
+    hid_t fid = openFile(tmp.path() / "t.h5");
+    ASSERT_GE(fid, 0);
+    H5 f(fid, H5Fclose);
+    const auto time = readDoubles(fid, "/time");
+    const auto step = readDataset<std::int64_t>(fid, "/step", H5T_NATIVE_INT64, H5T_INTEGER);
+    ASSERT_EQ(time.size(), snaps.size());
+    ASSERT_EQ(step.size(), snaps.size());
+    for (std::size_t k = 0; k < snaps.size(); ++k) {
+      const std::string g = "/snapshots/" + std::string(k == 0 ? "000000" : k == 1 ? "000001" : "000002");
+      EXPECT_EQ(time[k], readScalarAttr<double>(fid, g, "time", H5T_NATIVE_DOUBLE)) << k;
+      EXPECT_EQ(step[k], readScalarAttr<std::int64_t>(fid, g, "step", H5T_NATIVE_INT64)) << k;
+    }
+    EXPECT_EQ(readStringAttr(fid, "/time", "units"), "s");
+    EXPECT_EQ(readStringAttr(fid, "/step", "units"), "1");
+  }
+  // Resume from a checkpoint that saw 2 snapshots: /time and /step are cut back.
+  {
+    RunWriter w = RunWriter::reopen(tmp.path(), "t", kCountColumns, 1, 2);
+    w.writeSnapshot(0.075, 75, p);
+  }
+  hid_t fid = openFile(tmp.path() / "t.h5");
+  ASSERT_GE(fid, 0);
+  H5 f(fid, H5Fclose);
+  EXPECT_EQ(readDoubles(fid, "/time"), (std::vector<double>{0.0, 0.05, 0.075}));
+  EXPECT_EQ(readDataset<std::int64_t>(fid, "/step", H5T_NATIVE_INT64, H5T_INTEGER),
+            (std::vector<std::int64_t>{0, 50, 75}));
+  // The resumed writer keeps the legends and the integer column.
+  EXPECT_EQ(readStringArrayAttr(fid, "/snapshots/000002/group", "legend"),
+            (std::vector<std::string>{"tank.main", "body.barge"}));
+  std::size_t size = 0;
+  EXPECT_EQ(typeClass(fid, "/series/cg_iterations", &size), H5T_INTEGER);
+  EXPECT_EQ(size, 8u);
+}
+
+TEST(RunWriter, NumberAttributeIsADoubleAndReplacesAnyType) {
+  TempDir tmp;
+  RunWriter w(tmp.path(), "n", describedMeta(), kCountColumns);
+  w.setAttribute("wall_seconds", "12.5");  // a string first: replaced
+  w.setNumberAttribute("wall_seconds", 0.1 + 0.2);
+  w.close();
+  hid_t fid = openFile(w.h5Path());
+  ASSERT_GE(fid, 0);
+  H5 f(fid, H5Fclose);
+  EXPECT_EQ(attributeClass(fid, "/", "wall_seconds"), H5T_FLOAT);
+  EXPECT_EQ(readScalarAttr<double>(fid, "/", "wall_seconds", H5T_NATIVE_DOUBLE), 0.1 + 0.2);
+  EXPECT_GE(w.writeSeconds(), 0.0);
+}
+
+TEST(RunWriter, CompressionFiltersAndBitIdenticalData) {
+  TempDir tmp;
+  const Particles p = manyParticles(70000);  // more than one chunk (65536 rows)
+  auto write = [&](const std::string& stem, int level) {
+    RunMetadata m = describedMeta();
+    m.compression = level;
+    RunWriter w(tmp.path(), stem, m, kCountColumns);
+    for (int i = 0; i < 3000; ++i) w.appendSeries({1e-3 * i, double(i % 50), std::sin(0.01 * i)});
+    w.writeSnapshot(0.0, 0, p);
+    w.writeSnapshot(0.5, 500, Particles{});  // an empty snapshot stays contiguous
+    return w.h5Path();
+  };
+  const fs::path plain = write("plain", 0), packed = write("packed", 6);
+  {
+    hid_t a_id = openFile(plain), b_id = openFile(packed);
+    ASSERT_GE(a_id, 0);
+    ASSERT_GE(b_id, 0);
+    H5 a(a_id, H5Fclose), b(b_id, H5Fclose);
+    EXPECT_EQ(readScalarAttr<std::int32_t>(b_id, "/", "compression", H5T_NATIVE_INT32), 6);
+    for (const char* d : kSnapshotDatasets) {
+      const std::string path = std::string("/snapshots/000000/") + d;
+      const Storage sa = storageOf(a_id, path), sb = storageOf(b_id, path);
+      EXPECT_EQ(sa.layout, H5D_CONTIGUOUS) << d;
+      EXPECT_TRUE(sa.filters.empty()) << d;
+      EXPECT_EQ(sb.layout, H5D_CHUNKED) << d;
+      EXPECT_EQ(sb.filters, (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE})) << d;
+      EXPECT_EQ(sb.deflate_level, 6) << d;
+      const std::string ra = rawBytes(a_id, path), rb = rawBytes(b_id, path);
+      EXPECT_FALSE(ra.empty()) << d;
+      EXPECT_TRUE(ra == rb) << d << " differs between the compressed and the uncompressed file";
+      EXPECT_EQ(storageOf(b_id, std::string("/snapshots/000001/") + d).layout, H5D_CONTIGUOUS) << d;
+    }
+    for (const auto& c : kCountColumns) {
+      const std::string path = "/series/" + c;
+      EXPECT_EQ(storageOf(b_id, path).deflate_level, 6) << c;
+      EXPECT_TRUE(storageOf(a_id, path).filters.empty()) << c;
+      EXPECT_TRUE(rawBytes(a_id, path) == rawBytes(b_id, path)) << c;
+    }
+    const auto size_a = fs::file_size(plain), size_b = fs::file_size(packed);
+    std::printf("  70000 particles + 3000 rows: %ju bytes uncompressed, %ju at level 6\n", std::uintmax_t(size_a),
+                std::uintmax_t(size_b));
+    EXPECT_LT(size_b, size_a * 9 / 10);
+  }
+
+  // A resumed run compresses as the file says.
+  {
+    RunWriter w = RunWriter::reopen(tmp.path(), "packed", kCountColumns, 10, 1);
+    w.writeSnapshot(0.25, 250, makeParticles());
+  }
+  hid_t c_id = openFile(packed);
+  ASSERT_GE(c_id, 0);
+  H5 c(c_id, H5Fclose);
+  EXPECT_EQ(storageOf(c_id, "/snapshots/000001/pressure").deflate_level, 6);
+}
+
+TEST(RunWriter, BadMetadataThrows) {
+  TempDir tmp;
+  RunMetadata m = describedMeta();
+  m.series.pop_back();
+  EXPECT_THROW(RunWriter(tmp.path(), "b", m, kCountColumns), std::invalid_argument);
+  for (int level : {-1, 10}) {
+    m = describedMeta();
+    m.compression = level;
+    EXPECT_THROW(RunWriter(tmp.path(), "b", m, kCountColumns), std::invalid_argument) << level;
+  }
+  m = describedMeta();
+  m.bodies[0].name = "a/b";
+  EXPECT_THROW(RunWriter(tmp.path(), "b", m, kCountColumns), std::invalid_argument);
+  m = describedMeta();
+  m.bodies[0].properties.push_back({"mass", 1.0, "kg/m"});
+  EXPECT_THROW(RunWriter(tmp.path(), "b", m, kCountColumns), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(tmp.path() / "b.h5"));
 }
