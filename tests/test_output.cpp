@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -27,8 +28,13 @@
 #include <utility>
 #include <vector>
 
+#include "app/runner.hpp"
+#include "app/scene.hpp"
+#include "bodies/registry.hpp"
+#include "core/options.hpp"
 #include "core/output.hpp"
 #include "core/particles.hpp"
+#include "integrators/registry.hpp"
 
 namespace fs = std::filesystem;
 using mps2d::Kind;
@@ -972,4 +978,205 @@ TEST(RunWriter, BadMetadataThrows) {
   m.bodies[0].properties.push_back({"mass", 1.0, "kg/m"});
   EXPECT_THROW(RunWriter(tmp.path(), "b", m, kCountColumns), std::invalid_argument);
   EXPECT_FALSE(fs::exists(tmp.path() / "b.h5"));
+}
+
+// ============================================================== a run's file (app/runner.cpp)
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+const std::string kTankScene = std::string(MPS2D_SOURCE_DIR) + "/data/oscillating_tank.ini";
+
+}  // namespace
+
+// The oscillating tank with a moored equation-of-motion barge (CVODE: the
+// integrator's `long` max_steps), 4 steps, snapshots every 2 ms.
+TEST(RunFile, OscillatingTankIsSelfDescribing) {
+  TempDir tmp;
+  const std::vector<std::string> sets = {"domain.l0=0.02", "time.end_time=0.004", "output.snapshot_interval=0.002",
+                                         "output.checkpoint_wall_interval=0", "body.barge.model=equation_of_motion",
+                                         "body.barge.integrator.scheme=cvode_bdf",
+                                         "body.barge.moorings=0.05 0.0 -0.15 -0.05 2000 0.28"};
+  const mps2d::SceneDescription d = mps2d::readScene(kTankScene, sets);
+  mps2d::RunControl ctl;
+  ctl.command_line = "test";
+  const mps2d::RunSummary s = mps2d::runScene(d, tmp.path(), ctl);
+  ASSERT_TRUE(s.completed) << s.failure;
+  ASSERT_EQ(s.steps, 4);
+  hid_t fid = openFile(s.h5);
+  ASSERT_GE(fid, 0);
+  H5 f(fid, H5Fclose);
+
+  // Series: starts at t = 0 (the initial state), one row per step after it;
+  // every column has a unit, the counters are int64.
+  const auto columns = readStringArrayAttr(fid, "/series", "columns");
+  ASSERT_GT(columns.size(), 15u);
+  const auto time = readDoubles(fid, "/series/time");
+  ASSERT_EQ(time.size(), 5u);
+  EXPECT_EQ(time[0], 0.0);
+  EXPECT_EQ(readDoubles(fid, "/series/dt")[0], 0.0);
+  EXPECT_EQ(readDoubles(fid, "/series/kinetic_energy")[0], 0.0);  // the water starts at rest
+  EXPECT_GT(readDoubles(fid, "/series/potential_energy")[0], 0.0);
+  const std::vector<std::string> counters = {"cg_iterations", "n_fluid", "n_wall", "n_dummy",
+                                             "n_body",        "n_free_surface", "collisions"};
+  for (const auto& c : columns) {
+    const std::string path = "/series/" + c;
+    const std::string unit = readStringAttr(fid, path, "units");
+    EXPECT_FALSE(unit.empty()) << c;
+    const bool counter = std::find(counters.begin(), counters.end(), c) != counters.end();
+    std::size_t size = 0;
+    EXPECT_EQ(typeClass(fid, path, &size), counter ? H5T_INTEGER : H5T_FLOAT) << c;
+    EXPECT_EQ(size, 8u) << c;
+    if (counter) EXPECT_EQ(unit, "1") << c;
+    // Body columns, whatever their separator: by their own name's end.
+    if (c.find("barge") != std::string::npos) {
+      if (endsWith(c, "theta")) EXPECT_EQ(unit, "rad") << c;
+      if (endsWith(c, "omega")) EXPECT_EQ(unit, "rad/s") << c;
+      if (endsWith(c, "Fx") || endsWith(c, "mooring1_T")) EXPECT_EQ(unit, "N/m") << c;
+      if (endsWith(c, "Mz")) EXPECT_EQ(unit, "N m/m") << c;
+    }
+  }
+  EXPECT_EQ(readStringAttr(fid, "/series/time", "units"), "s");
+  EXPECT_EQ(readStringAttr(fid, "/series/max_speed", "units"), "m/s");
+  EXPECT_EQ(readStringAttr(fid, "/series/kinetic_energy", "units"), "J/m");
+  const auto n_fluid = readDataset<std::int64_t>(fid, "/series/n_fluid", H5T_NATIVE_INT64, H5T_INTEGER);
+  ASSERT_EQ(n_fluid.size(), 5u);
+  EXPECT_GT(n_fluid[0], 0);
+  const std::size_t mooring =
+      static_cast<std::size_t>(std::count_if(columns.begin(), columns.end(), [](const std::string& c) {
+        return endsWith(c, "mooring1_T");
+      }));
+  EXPECT_EQ(mooring, 1u);
+
+  // Snapshot times: /time holds each snapshot's time attribute.
+  const auto snap_time = readDoubles(fid, "/time");
+  ASSERT_EQ(snap_time.size(), 3u);
+  EXPECT_EQ(snap_time, (std::vector<double>{0.0, 0.002, 0.004}));
+  EXPECT_EQ(readDataset<std::int64_t>(fid, "/step", H5T_NATIVE_INT64, H5T_INTEGER),
+            (std::vector<std::int64_t>{0, 2, 4}));
+  EXPECT_EQ(readScalarAttr<double>(fid, "/snapshots/000002", "time", H5T_NATIVE_DOUBLE), snap_time[2]);
+
+  // Groups: the tank's walls, then the barge; every group id in the legend.
+  const std::vector<std::string> groups = {"tank.main", "body.barge"};
+  EXPECT_EQ(readStringArrayAttr(fid, "/", "group_names"), groups);
+  EXPECT_EQ(readStringArrayAttr(fid, "/snapshots/000001/group", "legend"), groups);
+  const auto group = readDataset<std::int32_t>(fid, "/snapshots/000000/group", H5T_NATIVE_INT32, H5T_INTEGER);
+  const auto kind = readDataset<std::int8_t>(fid, "/snapshots/000000/kind", H5T_NATIVE_INT8, H5T_INTEGER);
+  ASSERT_EQ(group.size(), kind.size());
+  std::size_t in_barge = 0;
+  for (std::size_t i = 0; i < group.size(); ++i) {
+    EXPECT_GE(group[i], -1);
+    EXPECT_LT(group[i], 2);
+    EXPECT_EQ(group[i] == -1, kind[i] == static_cast<std::int8_t>(Kind::Fluid)) << i;
+    in_barge += group[i] == 1;
+  }
+
+  // The barge: model, group, geometry and mass (rho W H per unit depth).
+  EXPECT_EQ(readStringAttr(fid, "/bodies/barge", "model"), "equation_of_motion");
+  EXPECT_EQ(readScalarAttr<std::int32_t>(fid, "/bodies/barge", "group", H5T_NATIVE_INT32), 1);
+  auto scalar = [&](const std::string& name) {
+    const auto v = readDoubles(fid, "/bodies/barge/" + name);
+    return v.size() == 1 ? v[0] : std::nan("");
+  };
+  EXPECT_EQ(scalar("width"), 0.3);
+  EXPECT_EQ(scalar("height"), 0.1);
+  EXPECT_EQ(scalar("initial_x"), 0.35);
+  EXPECT_EQ(scalar("initial_y"), 0.30);
+  EXPECT_EQ(scalar("density"), 500.0);
+  EXPECT_DOUBLE_EQ(scalar("mass"), 500.0 * 0.3 * 0.1);
+  EXPECT_DOUBLE_EQ(scalar("inertia"), 15.0 * (0.3 * 0.3 + 0.1 * 0.1) / 12.0);
+  EXPECT_EQ(scalar("particles"), static_cast<double>(in_barge));
+  EXPECT_EQ(readStringAttr(fid, "/bodies/barge/mass", "units"), "kg/m");
+  EXPECT_EQ(readStringAttr(fid, "/bodies/barge/inertia", "units"), "kg m^2/m");
+
+  // Numbers are numbers; every option has its value.
+  EXPECT_EQ(attributeClass(fid, "/", "wall_seconds"), H5T_FLOAT);
+  EXPECT_EQ(attributeClass(fid, "/", "write_seconds"), H5T_FLOAT);
+  const double wall = readScalarAttr<double>(fid, "/", "wall_seconds", H5T_NATIVE_DOUBLE);
+  const double write = readScalarAttr<double>(fid, "/", "write_seconds", H5T_NATIVE_DOUBLE);
+  EXPECT_GT(wall, 0.0);
+  EXPECT_GT(write, 0.0);
+  EXPECT_LT(write, wall + 1.0);
+  const std::string options = readStringAttr(fid, "/", "options");
+  EXPECT_EQ(options.find("= ?"), std::string::npos) << options;
+  EXPECT_NE(options.find("body.barge.integrator.max_steps = 5000\n"), std::string::npos) << options;
+  EXPECT_NE(options.find("output.compression = 0\n"), std::string::npos) << options;
+}
+
+// ============================================================== the `options` attribute
+
+TEST(OptionValueText, EveryTypeAnOptionCanHold) {
+  using mps2d::optionValueText;
+  EXPECT_EQ(optionValueText(boost::any(42)), "42");
+  EXPECT_EQ(optionValueText(boost::any(5000000000L)), "5000000000");
+  EXPECT_EQ(optionValueText(boost::any(-7LL)), "-7");
+  EXPECT_EQ(optionValueText(boost::any(7u)), "7");
+  EXPECT_EQ(optionValueText(boost::any(std::size_t{18446744073709551615ULL})), "18446744073709551615");
+  EXPECT_EQ(optionValueText(boost::any(static_cast<short>(-3))), "-3");
+  EXPECT_EQ(optionValueText(boost::any(true)), "true");
+  EXPECT_EQ(optionValueText(boost::any(false)), "false");
+  EXPECT_EQ(optionValueText(boost::any(std::string("cg_amg"))), "cg_amg");
+  EXPECT_EQ(optionValueText(boost::any(std::string())), "");
+  // Doubles: as short as possible, never less precise than the value.
+  EXPECT_EQ(optionValueText(boost::any(0.1)), "0.1");
+  EXPECT_EQ(optionValueText(boost::any(1e-6)), "1e-06");
+  EXPECT_EQ(optionValueText(boost::any(100000.0)), "100000");
+  EXPECT_EQ(optionValueText(boost::any(-9.81)), "-9.81");
+  for (double v : {1.0 / 3.0, 0.1 + 0.2, 1.2345678901234567e-300, 6.02214076e23})
+    EXPECT_EQ(std::strtod(optionValueText(boost::any(v)).c_str(), nullptr), v) << v;
+  EXPECT_EQ(optionValueText(boost::any(0.5f)), "0.5");
+  EXPECT_EQ(optionValueText(boost::any(std::vector<std::string>{"a b", "c"})), "a b, c");
+  EXPECT_EQ(optionValueText(boost::any(std::vector<double>{0.5, 2.0})), "0.5, 2");
+  EXPECT_EQ(optionValueText(boost::any(std::vector<int>{})), "");
+  EXPECT_EQ(optionValueText(boost::any(std::vector<long>{1, 2})), "1, 2");
+  // A type with no text form is a programming error, not a '?' in the file.
+  EXPECT_THROW(optionValueText(boost::any(std::pair<int, int>(1, 2))), std::logic_error);
+  EXPECT_THROW(optionValueText(boost::any()), std::logic_error);
+}
+
+// Every key of every shipped scene, and of the barge under every body model
+// and integrator, echoes a value that reads back as the value itself.
+TEST(ResolvedOptions, NoDeclaredKeyEchoesAPlaceholder) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> scenes;
+  for (const auto& e : fs::directory_iterator(fs::path(MPS2D_SOURCE_DIR) / "data"))
+    if (e.path().extension() == ".ini") scenes.push_back({e.path().string(), {}});
+  ASSERT_GE(scenes.size(), 7u);
+  for (const auto& model : mps2d::bodies::bodyModelNames())
+    for (const auto& scheme : mps2d::integrators::integratorNames())
+      scenes.push_back({kTankScene, {"body.barge.model=" + model, "body.barge.integrator.scheme=" + scheme,
+                                     "body.barge.moorings=0.05 0.0 -0.15 -0.05 2000 0.28"}});
+  std::size_t keys = 0, longs = 0;
+  for (const auto& [file, sets] : scenes) {
+    SCOPED_TRACE(file);
+    mps2d::SceneDescription d;
+    try {
+      d = mps2d::readScene(file, sets);
+    } catch (const mps2d::InputError& e) {
+      // Only a model that has no integrator refuses the integrator key.
+      ASSERT_FALSE(sets.empty()) << e.what();
+      continue;
+    }
+    std::string text;
+    ASSERT_NO_THROW(text = d.resolvedOptions());
+    for (const auto& [k, v] : d.vm) {
+      ++keys;
+      const boost::any& a = v.value();
+      const std::string value = mps2d::optionValueText(a);
+      EXPECT_NE(text.find(k + " = " + value + "\n"), std::string::npos) << k;
+      EXPECT_NE(value, "?") << k;
+      char* end = nullptr;
+      if (const auto* x = boost::any_cast<double>(&a)) {
+        EXPECT_EQ(std::strtod(value.c_str(), &end), *x) << k << " = " << value;
+      } else if (const auto* n = boost::any_cast<long>(&a)) {
+        ++longs;
+        EXPECT_EQ(std::strtol(value.c_str(), &end, 10), *n) << k << " = " << value;
+      }
+    }
+    EXPECT_EQ(text.find("= ?"), std::string::npos) << text;
+  }
+  EXPECT_GT(keys, 500u);
+  EXPECT_GT(longs, 0u) << "no scene has a long key (body.NAME.integrator.max_steps)";
 }
