@@ -222,6 +222,8 @@ INSTANTIATE_TEST_SUITE_P(
     EveryModelAndIntegrator, ResumeBitIdentical,
     ::testing::Values(
         Case{"passive_solid", {"body.barge.model=passive_solid"}},
+        // Compressed datasets (shuffle + deflate) cut back and continued.
+        Case{"passive_solid_compressed", {"body.barge.model=passive_solid", "output.compression=4"}},
         Case{"eom_symplectic_euler",
              {"body.barge.model=equation_of_motion", "body.barge.integrator.scheme=symplectic_euler"}},
         Case{"eom_rk4", {"body.barge.model=equation_of_motion", "body.barge.integrator.scheme=rk4"}},
@@ -481,7 +483,7 @@ TEST(ResumeCli, SigintThenResumeEqualsStraightRun) {
   ASSERT_EQ(runBinary("run --resume split --quiet --threads 1", dir, &err), 0) << err;
   EXPECT_FALSE(fs::exists(dir / "split" / "tank.checkpoint"));
   const std::size_t bytes = expectSameOutput(dir / "straight", dir / "split", "tank");
-  std::printf("  CLI: SIGINT after %zu of 300 rows, resumed: %zu bytes identical\n", rows_at_stop, bytes);
+  std::printf("  CLI: SIGINT after %zu of 301 rows, resumed: %zu bytes identical\n", rows_at_stop, bytes);
   // Nothing left to resume.
   EXPECT_EQ(runBinary("run --resume split", dir, &err), 2);
   EXPECT_NE(err.find("no checkpoint"), std::string::npos) << err;

@@ -1,7 +1,8 @@
 // The mps2d command line (app/main.cpp), run as a real process: usage, exit
 // codes (0 success, 1 the run failed, 2 bad input), error messages on stderr,
 // and the run files (core/output.hpp: STEM.h5 with root attribute `status`,
-// STEM.xdmf, STEM_series.csv with one row per step when series_every = 1).
+// STEM.xdmf, STEM_series.csv with a row for t = 0 and one per step when
+// series_every = 1).
 //
 // Each test runs the binary MPS2D_BINARY with std::system in a fresh temporary
 // directory (removed afterwards; set MPS2D_TEST_KEEP_OUTPUT=1 to keep it),
@@ -200,7 +201,7 @@ TEST_F(CliTest, RunWritesTheRunFiles) {
       ++rows;
       last = line;
     }
-  EXPECT_EQ(rows, steps);
+  EXPECT_EQ(rows, steps + 1);  // the initial state (t = 0), then one row per step
   // The last row is at end_time (relative 1e-9: CSV digits).
   ASSERT_FALSE(last.empty());
   EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), 0.01, 1e-11);
