@@ -120,9 +120,10 @@ void declareOutput(po::options_description& d) {
                     "simulated time between checkpoints OUTDIR/STEM.checkpoint (0: none; one is always written on "
                     "SIGINT/SIGTERM)");
   addOption<double>(d, "output", "checkpoint_wall_interval", 600.0, "s", "wall-clock time between checkpoints (0: none)");
-  addOption<int>(d, "output", "compression", 0, "",
-                 "HDF5 deflate level of the snapshot and series datasets, 0 (off: contiguous) to 9, with the "
-                 "shuffle filter; 1 makes the file about X % smaller for Y % more write time (README)");
+  addOption<int>(d, "output", "compression", 1, "",
+                 "HDF5 deflate level (after the shuffle filter) of the snapshot and series datasets: 0 off "
+                 "(contiguous), 1 to 9; 1 halves the file (the large dam break's 22.6 MB to 11.2 MB), higher "
+                 "levels save 1-2 % more at up to twice the write time");
 }
 
 void declareMotion(po::options_description& d, const std::string& pre) {

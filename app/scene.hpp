@@ -24,7 +24,7 @@ struct OutputSettings {
   std::string stem = "run";
   double checkpoint_interval = 0.0;         ///< simulated time between checkpoints [s]; 0: none
   double checkpoint_wall_interval = 600.0;  ///< wall time between checkpoints [s]; 0: none
-  int compression = 0;                      ///< HDF5 deflate level 0..9 (0: off)
+  int compression = 1;                      ///< HDF5 deflate level 0..9 (0: off)
 };
 
 /// A parsed, validated scene, before any particle is made.

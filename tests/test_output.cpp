@@ -1103,7 +1103,9 @@ TEST(RunFile, OscillatingTankIsSelfDescribing) {
   const std::string options = readStringAttr(fid, "/", "options");
   EXPECT_EQ(options.find("= ?"), std::string::npos) << options;
   EXPECT_NE(options.find("body.barge.integrator.max_steps = 5000\n"), std::string::npos) << options;
-  EXPECT_NE(options.find("output.compression = 0\n"), std::string::npos) << options;
+  EXPECT_NE(options.find("output.compression = 1\n"), std::string::npos) << options;  // the default
+  EXPECT_EQ(readScalarAttr<std::int32_t>(fid, "/", "compression", H5T_NATIVE_INT32), 1);
+  EXPECT_EQ(storageOf(fid, "/snapshots/000000/pressure").deflate_level, 1);
 }
 
 // ============================================================== the `options` attribute
@@ -1179,4 +1181,19 @@ TEST(ResolvedOptions, NoDeclaredKeyEchoesAPlaceholder) {
   }
   EXPECT_GT(keys, 500u);
   EXPECT_GT(longs, 0u) << "no scene has a long key (body.NAME.integrator.max_steps)";
+}
+
+TEST(RunFile, CompressionLevelOutOfRangeIsBadInput) {
+  for (const char* bad : {"output.compression=10", "output.compression=-1", "output.compression=1.5"}) {
+    try {
+      mps2d::readScene(kTankScene, {bad});
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const mps2d::InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("output.compression"), std::string::npos) << m;
+      EXPECT_NE(m.find(std::string(bad).substr(std::string(bad).find('=') + 1)), std::string::npos) << m;
+    }
+  }
+  EXPECT_EQ(mps2d::readScene(kTankScene, {"output.compression=9"}).output.compression, 9);
+  EXPECT_EQ(mps2d::readScene(kTankScene).output.compression, 1);
 }
