@@ -1030,13 +1030,23 @@ TEST(RunFile, OscillatingTankIsSelfDescribing) {
     std::size_t size = 0;
     EXPECT_EQ(typeClass(fid, path, &size), counter ? H5T_INTEGER : H5T_FLOAT) << c;
     EXPECT_EQ(size, 8u) << c;
-    if (counter) EXPECT_EQ(unit, "1") << c;
+    if (counter) {
+      EXPECT_EQ(unit, "1") << c;
+    }
     // Body columns, whatever their separator: by their own name's end.
     if (c.find("barge") != std::string::npos) {
-      if (endsWith(c, "theta")) EXPECT_EQ(unit, "rad") << c;
-      if (endsWith(c, "omega")) EXPECT_EQ(unit, "rad/s") << c;
-      if (endsWith(c, "Fx") || endsWith(c, "mooring1_T")) EXPECT_EQ(unit, "N/m") << c;
-      if (endsWith(c, "Mz")) EXPECT_EQ(unit, "N m/m") << c;
+      if (endsWith(c, "theta")) {
+        EXPECT_EQ(unit, "rad") << c;
+      }
+      if (endsWith(c, "omega")) {
+        EXPECT_EQ(unit, "rad/s") << c;
+      }
+      if (endsWith(c, "Fx") || endsWith(c, "mooring1_T")) {
+        EXPECT_EQ(unit, "N/m") << c;
+      }
+      if (endsWith(c, "Mz")) {
+        EXPECT_EQ(unit, "N m/m") << c;
+      }
     }
   }
   EXPECT_EQ(readStringAttr(fid, "/series/time", "units"), "s");
