@@ -47,12 +47,16 @@ class FloatingBody {
   virtual const RigidState& state() const = 0;
   /// Columns this body adds to the run's time series, and their values now.
   virtual std::vector<std::string> seriesColumns() const = 0;
-  /// The unit of each of seriesColumns(), in their order ("1": dimensionless).
-  virtual std::vector<std::string> seriesUnits() const = 0;
+  /// The unit of each of seriesColumns(), in their order ("1": dimensionless),
+  /// written to the output file. The default, for a model written before
+  /// units were recorded, says "" (not declared) for each column.
+  virtual std::vector<std::string> seriesUnits() const {
+    return std::vector<std::string>(seriesColumns().size(), "");
+  }
   virtual void appendSeries(std::vector<double>& row) const = 0;
   /// Geometry and mass properties as built (written to the output file's
-  /// /bodies/NAME), each with its unit.
-  virtual std::vector<Quantity> properties() const = 0;
+  /// /bodies/NAME), each with its unit. The default declares none.
+  virtual std::vector<Quantity> properties() const { return {}; }
 
   /// Checkpoints (core/checkpoint.hpp): appends everything the model carries
   /// from one step to the next (state, state0, filters, last load, the

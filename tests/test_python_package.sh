@@ -79,7 +79,7 @@ for c in want:
 check(not any("." in c for c in header), f"a dotted column name in {header}")
 g = np.genfromtxt(csv_path, delimiter=",", names=True)
 check(list(g.dtype.names) == header, f"genfromtxt names {g.dtype.names} != header {header}")
-check(data.shape[0] == 50, f"{data.shape[0]} rows, expected 50 steps")
+check(data.shape[0] == 51, f"{data.shape[0]} rows, expected 51 (t = 0, then 50 steps)")
 
 s_csv = mps2d.load_series(run, source="csv")
 check(list(s_csv) == header, f"load_series(csv) columns {list(s_csv)}")
