@@ -917,6 +917,35 @@ struct SolidBuilder {
   }
 };
 
+/// The solids a body's wall contact meets (bodies/wall_contact.hpp): every
+/// tank's inner box and every block that stands still (a moving one's faces
+/// are not where the contact would look for them).
+std::vector<bodies::ContactSolid> contactSolids(const SceneDescription& d) {
+  std::vector<bodies::ContactSolid> out;
+  auto still = [&](const std::string& pre) { return getOption<std::string>(d.vm, pre, "motion") == "none"; };
+  for (const auto& t : d.tanks) {
+    if (!still("tank." + t)) continue;
+    const Tank k = tankGeometry(d, t);
+    bodies::ContactSolid c;
+    c.side = bodies::ContactSolid::Side::Inside;
+    c.lo = Vec2(k.x0, k.y0);
+    c.hi = Vec2(k.x1, k.y1);
+    c.thickness = double(tankLayers(d, "tank." + t)) * d.sim.l0;
+    c.open_top = k.open;
+    out.push_back(c);
+  }
+  for (const auto& b : d.blocks) {
+    if (!still("block." + b)) continue;
+    const Box x = blockBox(d, b);
+    bodies::ContactSolid c;
+    c.side = bodies::ContactSolid::Side::Outside;
+    c.lo = x.lo();
+    c.hi = x.hi();
+    out.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace
 
 BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) {
@@ -930,10 +959,11 @@ BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) 
   for (const auto& w : d.wavemakers) sb.group_names.push_back("wavemaker." + w);
   const OptionSource src{d.path};
   std::vector<std::unique_ptr<FloatingBody>> made_bodies;
+  const auto contact = contactSolids(d);
   for (const auto& b : d.bodies) {
     checkStop(stop);
     bodies::BodyBuildContext ctx{p, d.vm, src, d.sim.l0, d.sim.re_n, getOption<double>(d.vm, "fluid", "density"),
-                                 sb.group++};
+                                 sb.group++, contact, d.sim.time.dt};
     made_bodies.push_back(bodies::buildBody(b, "body." + b, ctx));
     sb.group_names.push_back("body." + b);
   }

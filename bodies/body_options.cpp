@@ -14,6 +14,7 @@ Restraints BodySpec::makeRestraints() const {
     r.add(std::make_unique<TensionLine>(moorings[i], "mooring" + std::to_string(i + 1) + "_T"));
   if (linear_damping > 0.0) r.add(std::make_unique<LinearDamper>(linear_damping));
   if (angular_damping > 0.0) r.add(std::make_unique<AngularDamper>(angular_damping));
+  if (wall_contact && !contact.solids.empty()) r.setContact(std::make_unique<WallContact>(contact));
   return r;
 }
 
@@ -69,6 +70,14 @@ void declareRigidBodyOptions(po::options_description& d, const std::string& p) {
                          "(neither); springs and dampers always act");
   addOption<double>(d, p, "linear_damping", 0.0, "N s/m per m", "linear damper on the centre, F = -c v");
   addOption<double>(d, p, "angular_damping", 0.0, "N m s per m", "angular damper, M = -c omega");
+  addOption<bool>(d, p, "wall_contact", true, "",
+                  "penalty contact of the body's outline with the static tanks' inner faces and blocks' outer "
+                  "faces (series columns contact_Fx, contact_Fy)");
+  addOption<double>(d, p, "contact_stiffness", 0.0, "N/m per m",
+                    "contact spring per contact point; 0: automatic, m (2 pi / (20 dt))^2 (a contact lasts 10 "
+                    "fluid steps)");
+  addOption<double>(d, p, "contact_damping_ratio", 0.5, "",
+                    "contact dashpot as a fraction of critical, c = 2 zeta sqrt(k m) (0: elastic)");
 }
 
 std::vector<std::string> holdNames() { return {"declared", "hinge", "moorings", "free"}; }
@@ -126,6 +135,12 @@ BodySpec readRigidBodyOptions(const po::variables_map& vm, const OptionSource& s
   b.springs = parseSprings(getOption<std::string>(vm, p, "springs"), src, joinKey(p, "springs"));
   b.linear_damping = nonNegative(vm, src, p, "linear_damping");
   b.angular_damping = nonNegative(vm, src, p, "angular_damping");
+  b.wall_contact = getOption<bool>(vm, p, "wall_contact");
+  b.contact_stiffness = nonNegative(vm, src, p, "contact_stiffness");
+  b.contact_damping_ratio = nonNegative(vm, src, p, "contact_damping_ratio");
+  if (b.contact_damping_ratio > 10.0)
+    badValue(src, joinKey(p, "contact_damping_ratio"), b.contact_damping_ratio,
+             "must be at most 10 (an overdamped contact this stiff is beyond the explicit integrators)");
   return b;
 }
 

@@ -15,8 +15,10 @@
 
 namespace mps2d::bodies {
 
-/// x y theta vx vy omega Fx Fy Mz [Rx Ry Rz] [hinge_Fx hinge_Fy] [mooring1_T ...]:
-/// [m] [rad] [m/s] [rad/s] [N/m] [N m/m] [N/m] [N/m].
+/// x y theta vx vy omega Fx Fy Mz [Rx Ry Rz] [hinge_Fx hinge_Fy] [mooring1_T ...] [contact_Fx contact_Fy]:
+/// [m] [rad] [m/s] [rad/s] [N/m] [N m/m] [N/m] [N/m] [N/m]. Rx Ry Rz are the
+/// declared restraints' load (springs, lines, dampers), written when there
+/// is one; the wall contact's force has its own columns.
 std::vector<std::string> rigidSeriesColumns(const Restraints& restraints, bool hinged);
 /// The units of rigidSeriesColumns, in its order.
 std::vector<std::string> rigidSeriesUnits(const Restraints& restraints, bool hinged);

@@ -145,8 +145,19 @@ void validateBodyOptions(const po::variables_map& vm, const OptionSource& src, c
 std::unique_ptr<FloatingBody> buildBody(const std::string& name, const std::string& prefix, BodyBuildContext& ctx) {
   validateBodyOptions(ctx.vm, ctx.src, prefix, ctx.l0);
   const BodyModel m = findModel(getOption<std::string>(ctx.vm, prefix, "model"), ctx.src, prefix);
-  const BodySpec spec = readRigidBodyOptions(ctx.vm, ctx.src, prefix, ctx.l0);
+  BodySpec spec = readRigidBodyOptions(ctx.vm, ctx.src, prefix, ctx.l0);
   RigidBody body(spec.shape, ctx.l0);
+  if (spec.wall_contact && !ctx.contact_solids.empty()) {
+    auto& c = spec.contact;
+    c.solids = ctx.contact_solids;
+    c.half_size = 0.5 * Vec2(spec.shape.width, spec.shape.height);
+    c.stiffness = spec.contact_stiffness;
+    if (c.stiffness == 0.0) {
+      if (!(ctx.dt > 0.0)) throw std::logic_error("buildBody: the automatic contact stiffness needs ctx.dt");
+      c.stiffness = automaticContactStiffness(body.mass(), ctx.dt);
+    }
+    c.damping = contactDamping(spec.contact_damping_ratio, c.stiffness, body.mass());
+  }
   // An initial state the constraints allow: validation has refused initial
   // velocities they would discard; for a hinged body this sets the centre
   // velocity omega k x (c - h).

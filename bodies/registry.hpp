@@ -27,6 +27,12 @@ struct BodyBuildContext {
   double re_n;             ///< number-density radius in l0 (to size dummy layers)
   double fluid_density;
   std::int32_t group;      ///< group id to give the body's particles
+  /// The static solids the body must not enter (wall_contact.hpp); empty:
+  /// no contact.
+  std::vector<ContactSolid> contact_solids{};
+  /// The fluid step (fixed, or the largest adaptive one) [s], for the
+  /// automatic contact stiffness; needed when contact_solids is not empty.
+  double dt = 0.0;
 };
 
 /// One body model of the registry (the SPlisHSPlasH pattern: a name and

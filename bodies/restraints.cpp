@@ -52,9 +52,15 @@ Load AngularDamper::load(const RigidState& s) const {
   return l;
 }
 
-Load Restraints::load(const RigidState& s) const {
+Load Restraints::declaredLoad(const RigidState& s) const {
   Load total;
   for (const auto& r : list_) total += r->load(s);
+  return total;
+}
+
+Load Restraints::load(const RigidState& s) const {
+  Load total = declaredLoad(s);
+  if (contact_) total += contact_->load(s);
   return total;
 }
 
@@ -62,6 +68,8 @@ std::vector<std::string> Restraints::seriesColumns() const {
   std::vector<std::string> c;
   for (const auto& r : list_)
     for (auto& k : r->seriesColumns()) c.push_back(std::move(k));
+  if (contact_)
+    for (auto& k : contact_->seriesColumns()) c.push_back(std::move(k));
   return c;
 }
 
@@ -74,6 +82,7 @@ std::vector<std::string> Restraints::seriesUnits() const {
 
 void Restraints::appendSeries(const RigidState& s, std::vector<double>& row) const {
   for (const auto& r : list_) r->appendSeries(s, row);
+  if (contact_) contact_->appendSeries(s, row);
 }
 
 namespace {

@@ -102,19 +102,32 @@ class AngularDamper final : public Restraint {
   double c_;  ///< [N m s per m of depth]
 };
 
-/// The restraints of one body, summed.
+/// The restraints of one body, summed: the declared ones (springs, mooring
+/// lines, dampers) and the body-wall contact (wall_contact.hpp), kept apart
+/// so that the series' Rx Ry Rz stay the declared restraints' load.
 class Restraints {
  public:
   void add(std::unique_ptr<Restraint> r) { list_.push_back(std::move(r)); }
-  bool empty() const { return list_.empty(); }
+  /// The body-wall contact (at most one; a second replaces the first).
+  void setContact(std::unique_ptr<Restraint> c) { contact_ = std::move(c); }
+  const Restraint* contact() const { return contact_.get(); }
+  /// No load at all: neither declared restraints nor contact.
+  bool empty() const { return list_.empty() && !contact_; }
+  /// Any declared restraint (springs, mooring lines, dampers).
+  bool hasDeclared() const { return !list_.empty(); }
+  /// Declared restraints and contact.
   Load load(const RigidState& s) const;
-  /// Every restraint's own columns, in the order they were added.
+  /// The declared restraints only.
+  Load declaredLoad(const RigidState& s) const;
+  /// Every declared restraint's own columns, in the order they were added,
+  /// then the contact's.
   std::vector<std::string> seriesColumns() const;
   std::vector<std::string> seriesUnits() const;  ///< in the order of seriesColumns()
   void appendSeries(const RigidState& s, std::vector<double>& row) const;
 
  private:
   std::vector<std::unique_ptr<Restraint>> list_;
+  std::unique_ptr<Restraint> contact_;
 };
 
 /// Parses the `springs` key: "ax ay bx by k L0; ..." (anchor in the world,
