@@ -41,15 +41,21 @@ void forEachContact(const WallContactSpec& spec, const RigidState& s, Emit&& emi
       }
     } else {
       // Body corners inside the block: out through the nearest face.
+      bool corner_in = false;
       for (const Vec2& c : corner) {
         if (!(c.x() > so.lo.x() && c.x() < so.hi.x() && c.y() > so.lo.y() && c.y() < so.hi.y())) continue;
         const double d[4] = {c.x() - so.lo.x(), so.hi.x() - c.x(), c.y() - so.lo.y(), so.hi.y() - c.y()};
         const Vec2 nn[4] = {Vec2(-1, 0), Vec2(1, 0), Vec2(0, -1), Vec2(0, 1)};
         const int k = static_cast<int>(std::min_element(d, d + 4) - d);
         emit(c, nn[k], d[k]);
+        corner_in = true;
       }
-      // Block corners inside the body: the body moves off them, along the
-      // inward normal of its nearest face.
+      // Block corners inside the body (the body lying across a narrower
+      // block): the body moves off them, along the inward normal of its
+      // nearest face. Only when no body corner is in the block: where two
+      // edges cross, a corner of each lies in the other, and both would
+      // count the one overlap twice.
+      if (corner_in) continue;
       const Vec2 bc[4] = {so.lo, Vec2(so.hi.x(), so.lo.y()), Vec2(so.lo.x(), so.hi.y()), so.hi};
       for (const Vec2& p : bc) {
         const Vec2 q = rotate(p - s.centre, -s.angle);

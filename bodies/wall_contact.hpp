@@ -18,8 +18,10 @@
 //    l0 from every wall particle.
 //  - Points: the outline's four corners against each face (for a flat face
 //    a rectangle's deepest point is a corner), and for a block also the
-//    block's corners against the body's faces (two rectangles touch vertex
-//    to face one way or the other).
+//    block's corners against the body's faces when no body corner is in
+//    the block (two rectangles touch vertex to face one way or the other;
+//    where two edges cross, a corner of each is in the other and the
+//    body's alone count).
 //  - Force: along the face normal n, f = max(0, k d - c v_n) at a point of
 //    depth d > 0 whose velocity has normal component v_n (> 0 separating).
 //    The spring is conservative and the dashpot's power -c v_n^2 is never

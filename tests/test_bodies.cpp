@@ -22,6 +22,7 @@
 #include "bodies/rigid_body.hpp"
 #include "bodies/rigid_math.hpp"
 #include "bodies/rigid_projection.hpp"
+#include "bodies/wall_contact.hpp"
 #include "core/operators.hpp"
 #include "integrators/registry.hpp"
 
@@ -68,11 +69,12 @@ struct Built {
   std::unique_ptr<mps2d::FloatingBody> body;
 };
 
-std::unique_ptr<Built> build(const std::string& text) {
+std::unique_ptr<Built> build(const std::string& text, const std::vector<mb::ContactSolid>& solids = {},
+                             double dt = 0.0) {
   auto b = std::make_unique<Built>();
   b->vm = parseBody(text);
   const mps2d::OptionSource src{kFile};
-  mb::BodyBuildContext ctx{b->p, b->vm, src, kL0, 2.1, kRho, 7};
+  mb::BodyBuildContext ctx{b->p, b->vm, src, kL0, 2.1, kRho, 7, solids, dt};
   b->body = mb::buildBody("b", "body.b", ctx);
   return b;
 }
@@ -955,6 +957,205 @@ TEST(Registry, BadValuesNameKeyAndValue) {
                  "0");
   expectBadValue(body("equation_of_motion", "0.3", "0.1", "500", "acceleration_filter = -0.01\n"),
                  "body.b.acceleration_filter", "-0.01");
+}
+
+// ------------------------------------------------------- body-wall contact
+
+/// A tank's inner box [0, 0.7] x [0, 1.0], walls 0.04 m thick.
+mb::ContactSolid tankSolid(bool open_top = true) {
+  mb::ContactSolid t;
+  t.side = mb::ContactSolid::Side::Inside;
+  t.lo = Vec2(0.0, 0.0);
+  t.hi = Vec2(0.7, 1.0);
+  t.thickness = 0.04;
+  t.open_top = open_top;
+  return t;
+}
+
+/// The contact of the barge (0.3 x 0.1 m) with k = 1000, c = 10 per point.
+mb::WallContact bargeContact(std::vector<mb::ContactSolid> solids, double c = 10.0) {
+  mb::WallContactSpec spec;
+  spec.solids = std::move(solids);
+  spec.half_size = Vec2(0.15, 0.05);
+  spec.stiffness = 1000.0;
+  spec.damping = c;
+  return mb::WallContact(spec);
+}
+
+mps2d::RigidState at(const Vec2& c, double angle = 0.0, const Vec2& v = Vec2(0, 0), double omega = 0.0) {
+  return mps2d::RigidState{c, angle, v, omega};
+}
+
+// Upright body against the right wall (x = 0.7): both right corners are
+// d deep, each pushed with k d along -x; their moments about the centre
+// cancel. Clear of the wall, or just touching it, nothing.
+TEST(WallContact, UprightBodyAgainstTheSideWall) {
+  const auto wc = bargeContact({tankSolid()});
+  const double d = 0.003;
+  const auto l = wc.load(at(Vec2(0.7 - 0.15 + d, 0.5)));
+  EXPECT_NEAR(l.force.x(), -2 * 1000.0 * d, 1e-12);
+  EXPECT_EQ(l.force.y(), 0.0);
+  EXPECT_NEAR(l.moment, 0.0, 1e-12);
+  EXPECT_NEAR(wc.penetration(at(Vec2(0.7 - 0.15 + d, 0.5))), d, 1e-15);
+  for (double x : {0.35, 0.7 - 0.15 - 1e-9, 0.7 - 0.15}) {
+    const auto clear = wc.load(at(Vec2(x, 0.5)));
+    EXPECT_EQ(clear.force.norm(), 0.0) << x;
+    EXPECT_EQ(clear.moment, 0.0) << x;
+    EXPECT_EQ(wc.penetration(at(Vec2(x, 0.5))), 0.0) << x;
+  }
+  // Left wall and floor: pushed along +x and +y.
+  EXPECT_NEAR(wc.load(at(Vec2(0.15 - d, 0.5))).force.x(), 2 * 1000.0 * d, 1e-12);
+  EXPECT_NEAR(wc.load(at(Vec2(0.35, 0.05 - d))).force.y(), 2 * 1000.0 * d, 1e-12);
+}
+
+// A body turned by 30 deg resting on one corner below the floor: that corner
+// alone is pushed up, k d, and the force's moment about the centre is
+// r_x k d (r from the centre to the corner).
+TEST(WallContact, RotatedBodyOnOneCorner) {
+  const auto wc = bargeContact({tankSolid()});
+  const double th = 30.0 * kPi / 180.0, d = 0.002;
+  // The lowest corner of a body turned counter-clockwise is its bottom-left one, q = (-W/2, -H/2).
+  const Vec2 r = mb::rotate(Vec2(-0.15, -0.05), th);
+  const Vec2 c(0.35, -r.y() - d);
+  const auto l = wc.load(at(c, th));
+  EXPECT_NEAR(l.force.y(), 1000.0 * d, 1e-12);
+  EXPECT_EQ(l.force.x(), 0.0);
+  EXPECT_NEAR(l.moment, r.x() * 1000.0 * d, 1e-12);
+  EXPECT_LT(l.moment, 0.0);  // pushed up left of the centre: turned back clockwise
+  EXPECT_NEAR(wc.penetration(at(c, th)), d, 1e-12);
+}
+
+// The dashpot: a corner moving into the wall at speed u is pushed with
+// k d + c u; moving out, the force drops by c u and never pulls (zero when
+// c u > k d).
+TEST(WallContact, DampingOnlyPushes) {
+  const auto wc = bargeContact({tankSolid()}, 10.0);
+  const double d = 0.003, u = 0.2;
+  const Vec2 c(0.7 - 0.15 + d, 0.5);
+  EXPECT_NEAR(wc.load(at(c, 0.0, Vec2(u, 0))).force.x(), -2 * (1000.0 * d + 10.0 * u), 1e-12);
+  EXPECT_NEAR(wc.load(at(c, 0.0, Vec2(-u, 0))).force.x(), -2 * (1000.0 * d - 10.0 * u), 1e-12);
+  EXPECT_EQ(wc.load(at(c, 0.0, Vec2(-1.0, 0))).force.x(), 0.0);  // c u = 10 > k d = 3
+  // Sliding along the wall adds nothing: no friction, no damping along the face.
+  EXPECT_NEAR(wc.load(at(c, 0.0, Vec2(0, 3.0))).force.x(), -2 * 1000.0 * d, 1e-12);
+  EXPECT_EQ(wc.load(at(c, 0.0, Vec2(0, 3.0))).force.y(), 0.0);
+}
+
+// Open tank: a corner above the top of the side wall meets nothing; with a
+// lid it is pushed down. A corner beyond the back of the wall has left the
+// tank and meets nothing either.
+TEST(WallContact, LidAndTopOfTheWalls) {
+  const double d = 0.002;
+  const Vec2 c(0.5, 1.0 - 0.05 + d);  // top face d above y = 1.0
+  EXPECT_EQ(bargeContact({tankSolid(true)}).load(at(c)).force.norm(), 0.0);
+  EXPECT_NEAR(bargeContact({tankSolid(false)}).load(at(c)).force.y(), -2 * 1000.0 * d, 1e-12);
+  // Right edge at x = 0.7 + 0.05: beyond the 0.04 m wall.
+  EXPECT_EQ(bargeContact({tankSolid()}).load(at(Vec2(0.7 - 0.15 + 0.05, 0.5))).force.norm(), 0.0);
+  // Above the open wall's top, x past the face: nothing (no wall there).
+  EXPECT_EQ(bargeContact({tankSolid()}).load(at(Vec2(0.7 - 0.15 + d, 1.2))).force.norm(), 0.0);
+}
+
+// A block [0.5, 0.6] x [0, 0.2]: a body corner in it is pushed out through
+// the nearest face; a block corner in the body pushes the body off along
+// the body's own face normal, at that corner.
+TEST(WallContact, BlockFacesAndCorners) {
+  mb::ContactSolid blk;
+  blk.side = mb::ContactSolid::Side::Outside;
+  blk.lo = Vec2(0.5, 0.0);
+  blk.hi = Vec2(0.6, 0.2);
+  const auto wc = bargeContact({blk});
+  const double d = 0.004;
+  // Upright body left of the block, right edge d into it, its bottom 0.01 m
+  // below the block's top (deeper than d): the bottom-right corner
+  // (0.5 + d, 0.19) goes out through the left face. The block's corner
+  // (0.5, 0.2), in the body, is the same overlap and is not counted again.
+  const auto l = wc.load(at(Vec2(0.5 - 0.15 + d, 0.24)));
+  EXPECT_NEAR(l.force.x(), -1000.0 * d, 1e-12);
+  EXPECT_EQ(l.force.y(), 0.0);
+  EXPECT_NEAR(l.moment, mb::cross(Vec2(0.15, -0.05), Vec2(-1000.0 * d, 0)), 1e-12);
+  // The body above the block, wider than it: no body corner in the block,
+  // but the block's top corners are d inside the body's bottom face.
+  const auto top = wc.load(at(Vec2(0.55, 0.2 + 0.05 - d)));
+  EXPECT_NEAR(top.force.y(), 2 * 1000.0 * d, 1e-12);
+  EXPECT_NEAR(top.force.x(), 0.0, 1e-12);
+  EXPECT_NEAR(top.moment, 0.0, 1e-12);  // the corners at x = 0.5 and 0.6 are symmetric about 0.55
+  EXPECT_NEAR(wc.penetration(at(Vec2(0.55, 0.2 + 0.05 - d))), d, 1e-12);
+  EXPECT_EQ(wc.load(at(Vec2(0.55, 0.2 + 0.05 + 1e-9))).force.norm(), 0.0);
+}
+
+TEST(WallContact, AutomaticStiffnessAndDamping) {
+  // k = m (2 pi / (20 dt))^2: a mass m on k oscillates with period 20 dt.
+  const double m = 15.0, dt = 1e-3, k = mb::automaticContactStiffness(m, dt);
+  EXPECT_NEAR(2 * kPi * std::sqrt(m / k), mb::kContactSteps * dt, 1e-15);
+  EXPECT_NEAR(mb::contactDamping(1.0, k, m), 2 * std::sqrt(k * m), 1e-9);
+}
+
+// The registry makes the contact when the scene gives solids (series
+// columns contact_Fx, contact_Fy) and not with wall_contact = false or no
+// solids; the automatic stiffness needs the fluid step.
+TEST(WallContact, MadeFromTheBodysKeys) {
+  auto cols = [](const Built& b) { return b.body->seriesColumns(); };
+  auto with = build(barge("passive_solid"), {tankSolid()}, 1e-3);
+  EXPECT_EQ(cols(*with).size(), 11u);
+  EXPECT_EQ(cols(*with)[9], "contact_Fx");
+  EXPECT_EQ(cols(*with)[10], "contact_Fy");
+  std::vector<double> row;
+  with->body->appendSeries(row);
+  EXPECT_EQ(row.size(), 11u);
+  EXPECT_EQ(cols(*build(barge("passive_solid", "wall_contact = false\n"), {tankSolid()}, 1e-3)).size(), 9u);
+  EXPECT_EQ(cols(*build(barge("passive_solid"))).size(), 9u);
+  EXPECT_THROW(build(barge("passive_solid"), {tankSolid()}, 0.0), std::logic_error);
+  EXPECT_NO_THROW(build(barge("passive_solid", "contact_stiffness = 100\n"), {tankSolid()}, 0.0));
+  // With springs: Rx Ry Rz are the spring's load, the contact columns come last.
+  const auto sc = cols(*build(barge("passive_solid", "springs = 0.35 0 0 0 100 0.25\n"), {tankSolid()}, 1e-3));
+  ASSERT_EQ(sc.size(), 14u);
+  EXPECT_EQ(sc[9], "Rx");
+  EXPECT_EQ(sc[13], "contact_Fy");
+}
+
+TEST(WallContact, BadValuesNameKeyAndValue) {
+  expectBadValue(barge("passive_solid", "contact_stiffness = -1\n"), "body.b.contact_stiffness", "-1");
+  expectBadValue(barge("passive_solid", "contact_damping_ratio = -0.1\n"), "body.b.contact_damping_ratio", "-0.1");
+  expectBadValue(barge("passive_solid", "contact_damping_ratio = 11\n"), "body.b.contact_damping_ratio", "11");
+}
+
+// Without fluid, each model thrown at 1 m/s against the right wall of an
+// open tank (the barge's right edge 0.02 m from it, no gravity, dt = 1e-3 s):
+// the outline's penetration stays below the undamped bound v / omega with
+// omega = sqrt(2 k / m) (two corners) = 2 pi sqrt 2 / (20 dt), 2.25 mm or
+// 0.225 l0 at l0 = 0.01 m: bound 0.25 l0. The normal velocity reverses, the
+// body leaves the wall, and the kinetic energy after is below that before.
+// Elastic (contact_damping_ratio = 0) the energy is kept to the
+// integrator's error over a contact of ~7 steps (bound 5 %; measured
+// +0.24 %: the force starts and stops between steps); half-critical,
+// the restitution of the spring-dashpot exp(-pi zeta'/sqrt(1 - zeta'^2)),
+// zeta' = zeta sqrt 2 for the two corners, is 0.04 before the clamp (a
+// contact never pulls) lets some energy back: kinetic energy ratio bound 0.5.
+TEST_P(EveryModel, ThrownAgainstTheWallBouncesWithoutGainingEnergy) {
+  for (const char* zeta : {"0.5", "0"}) {
+    const std::string eom = GetParam() == "equation_of_motion" ? "integrator.scheme = symplectic_euler\n" : "";
+    auto b = build("[body.b]\nmodel = " + GetParam() + "\nx = 0.53\ny = 0.30\nwidth = 0.3\nheight = 0.1\n"
+                   "density = 500\nvx = 1.0\ncontact_damping_ratio = " + zeta + "\n" + eom,
+                   {tankSolid()}, 1e-3);
+    const double m = 15.0;
+    double worst = 0.0;
+    for (int n = 0; n < 100; ++n) {
+      stepBody(*b, Vec2::Zero(), n * 1e-3, 1e-3);
+      worst = std::max(worst, b->body->state().centre.x() + 0.15 - 0.7);
+    }
+    const auto& s = b->body->state();
+    const double ke0 = 0.5 * m * 1.0, ke1 = 0.5 * m * s.velocity.squaredNorm();
+    report(GetParam() + " zeta " + zeta + ": penetration / l0", worst / kL0);
+    report(GetParam() + " zeta " + zeta + ": vx after", s.velocity.x());
+    report(GetParam() + " zeta " + zeta + ": kinetic energy after / before", ke1 / ke0);
+    EXPECT_LT(worst, 0.25 * kL0);
+    EXPECT_LT(s.velocity.x(), 0.0);
+    EXPECT_LT(s.centre.x() + 0.15, 0.7);  // off the wall again
+    EXPECT_NEAR(s.angular_velocity, 0.0, 1e-12);  // the two corners' pushes cancel
+    if (std::string(zeta) == "0")
+      EXPECT_NEAR(ke1 / ke0, 1.0, 0.05);
+    else
+      EXPECT_LT(ke1 / ke0, 0.5);
+  }
 }
 
 // An integrator key is only valid where the model has an integrator.
