@@ -14,8 +14,8 @@
 // snapshots. Every body model and every integrator: passive_solid, and
 // equation_of_motion with symplectic_euler, rk4, cvode_adams, cvode_bdf
 // (the last also with a mooring spring and dampers, a state-dependent load
-// inside the right-hand side), the passive solid moored, and with the
-// Courant time step.
+// inside the right-hand side; and with the body-wall contact, mid-contact at
+// the stop), the passive solid moored, and with the Courant time step.
 //
 // Also: refusals (another scene, other options, another build, another
 // thread count, missing/corrupt/truncated checkpoint, missing output file),
@@ -245,6 +245,13 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"passive_solid_moored",
              {"body.barge.model=passive_solid", "body.barge.springs=0.05 0.0 -0.15 -0.05 200 0.2",
               "body.barge.linear_damping=5"}},
+        // The body-wall contact (a load inside the right-hand side): the
+        // tank stands still (a moving one's walls are no contact planes) and
+        // the barge, 0.02 m from the right wall, is pushed into it; the
+        // contact acts over steps 50-56, so step 53 stops mid-contact.
+        Case{"eom_cvode_bdf_wall_contact",
+             {"body.barge.model=equation_of_motion", "body.barge.integrator.scheme=cvode_bdf", "tank.main.motion=none",
+              "body.barge.x=0.53", "body.barge.vx=0.62"}},
         // A multigrid hierarchy kept over 7 steps: step 53 is mid-way
         // through one, which the checkpoint must carry over.
         Case{"passive_solid_amg_reuse",
