@@ -197,7 +197,10 @@ TEST(FlumeScene, ShippedBreakwaterBuildsForBothModelsAndHolds) {
         EXPECT_EQ(con.hinge(), Vec2(5.0, 0.0));
       }
       if (hold == "moorings") {
-        for (std::size_t i = cols.size() - 2; i < cols.size(); ++i) EXPECT_NEAR(row[i], T0, 0.2) << cols[i];
+        for (std::size_t i = 0; i < cols.size(); ++i)
+          if (cols[i] == "mooring1_T" || cols[i] == "mooring2_T") {
+            EXPECT_NEAR(row[i], T0, 0.2) << cols[i];
+          }
       }
     }
   // `mps2d options` documents the new keys.
