@@ -26,8 +26,10 @@ std::vector<std::string> rigidSeriesUnits(const Restraints& restraints, bool hin
 /// Geometry and mass properties of the rigid rectangle (per unit depth):
 /// width, height [m], initial_x, initial_y [m], initial_angle [rad],
 /// density [kg/m^3], mass [kg/m], inertia (I_zz about the centroid) [kg m^2/m],
-/// lattice_inertia [kg m^2/m], particles (count) [1].
-std::vector<Quantity> rigidProperties(const RigidBody& b);
+/// lattice_inertia [kg m^2/m], particles (count) [1]; with a body-wall
+/// contact in `restraints`, contact_stiffness [N/m^2] and contact_damping
+/// [N s/m^2] (per contact point, per unit depth) as used.
+std::vector<Quantity> rigidProperties(const RigidBody& b, const Restraints* restraints = nullptr);
 
 /// The restraint columns (their load and own columns at state s) are
 /// written when `restraints` is not empty, the hinge columns when

@@ -56,7 +56,7 @@ class EquationOfMotionBody final : public FloatingBody {
   std::vector<std::string> seriesColumns() const override;
   std::vector<std::string> seriesUnits() const override;
   void appendSeries(std::vector<double>& row) const override;
-  std::vector<Quantity> properties() const override { return rigidProperties(body_); }
+  std::vector<Quantity> properties() const override { return rigidProperties(body_, &restraints_); }
   void saveState(std::vector<double>& out) const override;
   void restoreState(const std::vector<double>& in) override;
 

@@ -77,6 +77,8 @@ std::vector<std::string> Restraints::seriesUnits() const {
   std::vector<std::string> u;
   for (const auto& r : list_)
     for (auto& k : r->seriesUnits()) u.push_back(std::move(k));
+  if (contact_)
+    for (auto& k : contact_->seriesUnits()) u.push_back(std::move(k));
   return u;
 }
 

@@ -79,6 +79,7 @@ class WallContact final : public Restraint {
   Load load(const RigidState& s) const override;
   /// contact_Fx, contact_Fy [N/m]: the contact's force on the body.
   std::vector<std::string> seriesColumns() const override { return {"contact_Fx", "contact_Fy"}; }
+  std::vector<std::string> seriesUnits() const override { return {"N/m", "N/m"}; }
   void appendSeries(const RigidState& s, std::vector<double>& row) const override;
   /// Deepest penetration of the outline into any solid at state s (0 when clear) [m].
   double penetration(const RigidState& s) const;

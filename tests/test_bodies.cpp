@@ -1101,6 +1101,19 @@ TEST(WallContact, MadeFromTheBodysKeys) {
   std::vector<double> row;
   with->body->appendSeries(row);
   EXPECT_EQ(row.size(), 11u);
+  const auto units = with->body->seriesUnits();
+  ASSERT_EQ(units.size(), 11u);
+  EXPECT_EQ(units[9], "N/m");
+  EXPECT_EQ(units[10], "N/m");
+  // The stiffness and damping used are among the body's properties (/bodies in the output file).
+  const double m = 15.0, k = mb::automaticContactStiffness(m, 1e-3);
+  double k_prop = -1, c_prop = -1;
+  for (const auto& q : with->body->properties()) {
+    if (q.name == "contact_stiffness") k_prop = q.value;
+    if (q.name == "contact_damping") c_prop = q.value;
+  }
+  EXPECT_NEAR(k_prop, k, 1e-9 * k);
+  EXPECT_NEAR(c_prop, mb::contactDamping(0.5, k, m), 1e-9 * c_prop);
   EXPECT_EQ(cols(*build(barge("passive_solid", "wall_contact = false\n"), {tankSolid()}, 1e-3)).size(), 9u);
   EXPECT_EQ(cols(*build(barge("passive_solid"))).size(), 9u);
   EXPECT_THROW(build(barge("passive_solid"), {tankSolid()}, 0.0), std::logic_error);
