@@ -6,14 +6,14 @@ target_link_libraries(bench_fluid PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(bench_fluid PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The floating-body comparison harness (seed section 3.1) and its analysis.
-add_library(mps2d_analysis roll_analysis.cpp wave_analysis.cpp grid_convergence.cpp)
+add_library(mps2d_analysis roll_analysis.cpp wave_analysis.cpp grid_convergence.cpp pressure_analysis.cpp)
 add_library(mps2d::analysis ALIAS mps2d_analysis)
 set_target_properties(mps2d_analysis PROPERTIES EXPORT_NAME analysis)
 # Included as "benchmarks/..." (installed under include/mps2d/benchmarks).
 target_include_directories(mps2d_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mps2d>)
-target_link_libraries(mps2d_analysis PRIVATE $<BUILD_INTERFACE:mps2d_warnings>)
+target_link_libraries(mps2d_analysis PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:mps2d_warnings>)
 add_executable(compare_bodies compare_bodies.cpp)
 target_link_libraries(compare_bodies PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(compare_bodies PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -61,3 +61,11 @@ target_link_libraries(added_mass_limit PRIVATE mps2d::all mps2d_warnings)
 add_executable(stiff_mooring stiff_mooring.cpp)
 target_link_libraries(stiff_mooring PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(stiff_mooring PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue 10, pressure: the four measurements (dam-break wall pressure against
+# Lobovsky et al. 2014, the held barge's force noise, free-sloshing damping,
+# the body models' roll difference) for each pressure scheme, one table
+# (benchmarks/pressure_schemes.cpp; docs/pressure.md).
+add_executable(pressure_schemes pressure_schemes.cpp)
+target_link_libraries(pressure_schemes PRIVATE mps2d::all mps2d_warnings)
+target_compile_definitions(pressure_schemes PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -34,6 +34,7 @@
 
 #include "app/runner.hpp"
 #include "app/scene.hpp"
+#include "benchmarks/pressure_analysis.hpp"
 #include "validation_support.hpp"
 
 namespace fs = std::filesystem;
@@ -42,31 +43,12 @@ namespace {
 
 constexpr double kRho = 997.0, kG = 9.81, kH = 0.3;
 
-struct Record {
-  std::vector<double> t, p;  // t*, P*
-};
-
-// Two columns of a whitespace table, '#' lines skipped.
-Record readExperiment(const std::string& path) {
-  std::ifstream in(path);
-  Record r;
-  if (!in) return r;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double a = 0, b = 0;
-    if (ss >> a >> b) {
-      r.t.push_back(a);
-      r.p.push_back(b);
-    }
-  }
-  return r;
-}
+using mps2d::analysis::Series;
 
 // time and probe_s1 of the run's series CSV, scaled.
-Record readRun(const fs::path& csv) {
+Series readRun(const fs::path& csv) {
   std::ifstream in(csv);
-  Record r;
+  Series r;
   std::string line;
   std::getline(in, line);
   std::vector<std::string> cols;
@@ -84,50 +66,17 @@ Record readRun(const fs::path& csv) {
     for (std::string c; std::getline(ss, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
     if (v.size() != cols.size()) continue;
     r.t.push_back(v[it] * std::sqrt(kG / kH));
-    r.p.push_back(v[ip] / (kRho * kG * kH));
+    r.y.push_back(v[ip] / (kRho * kG * kH));
   }
   return r;
-}
-
-struct Figures {
-  double arrival = NAN, peak = NAN, t_peak = NAN, level = NAN, low_fraction = NAN;
-};
-
-Figures figures(const Record& r) {
-  Figures f;
-  for (std::size_t i = 0; i < r.t.size(); ++i)
-    if (r.p[i] > 0.05) {
-      f.arrival = r.t[i];
-      break;
-    }
-  double sum = 0;
-  long n = 0, low = 0, wet = 0;
-  f.peak = -1;
-  for (std::size_t i = 0; i < r.t.size(); ++i) {
-    if (r.t[i] < 4.0 && r.p[i] > f.peak) {
-      f.peak = r.p[i];
-      f.t_peak = r.t[i];
-    }
-    if (r.t[i] >= 3.5 && r.t[i] <= 5.0) {
-      sum += r.p[i];
-      ++n;
-    }
-    if (r.t[i] > f.arrival + 0.1 && r.t[i] <= 6.0) {
-      ++wet;
-      low += r.p[i] < 0.02 ? 1 : 0;
-    }
-  }
-  f.level = n ? sum / double(n) : NAN;
-  f.low_fraction = wet ? double(low) / double(wet) : NAN;
-  return f;
 }
 
 }  // namespace
 
 TEST(DamBreakPressureValidation, LobovskySensorOneLevelAndArrival) {
-  const Record exp = readExperiment(mps2d::validation::referencePath("lobovsky2014/sensor1_run_fig18.dat"));
+  const Series exp = mps2d::analysis::readTwoColumns(mps2d::validation::referencePath("lobovsky2014/sensor1_run_fig18.dat"));
   ASSERT_GT(exp.t.size(), 20000u) << "cannot read data/reference/lobovsky2014/sensor1_run_fig18.dat";
-  const Figures e = figures(exp);
+  const auto e = mps2d::analysis::impactFigures(exp);
   // The shipped run itself: the numbers the header and the test quote.
   EXPECT_NEAR(e.level, 0.681, 0.002);
   EXPECT_NEAR(e.arrival, 2.443, 0.002);
@@ -139,10 +88,10 @@ TEST(DamBreakPressureValidation, LobovskySensorOneLevelAndArrival) {
   mps2d::RunControl ctl;
   const auto sum = mps2d::runScene(d, out, ctl);
   ASSERT_TRUE(sum.completed) << sum.failure;
-  const Record run = readRun(sum.csv);
+  const Series run = readRun(sum.csv);
   fs::remove_all(out);
   ASSERT_GT(run.t.size(), 1000u);
-  const Figures m = figures(run);
+  const auto m = mps2d::analysis::impactFigures(run);
   std::printf("[measured] sensor 1 (3 mm): front t* %.3f (experiment %.3f), peak %.2f rho g H at t* %.3f "
               "(experiment %.2f at %.3f; Table 2 median 3.12, 2.5-97.5 %% 2.56-4.46), level over t* 3.5-5 %.3f "
               "(experiment %.3f), samples below 0.02 after the impact %.2f %%\n",

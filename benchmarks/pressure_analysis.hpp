@@ -1,0 +1,56 @@
+#pragma once
+// Analysis for the pressure-scheme benchmark (issue 10): the impact figures
+// of a wall-pressure record, the free-sloshing mode and its decay, and the
+// noise of a held body's force. Free functions on plain series, tested on
+// synthetic signals in tests/test_pressure_analysis.cpp.
+#include <string>
+#include <vector>
+
+#include "benchmarks/roll_analysis.hpp"
+
+namespace mps2d::analysis {
+
+/// Figures of a dam-break wall-pressure record in the experiment's scaling
+/// (t* = t sqrt(g/H), P* = p/(rho g H)), as Lobovsky et al. (2014) report
+/// them for their sensor 1.
+struct ImpactFigures {
+  double arrival = 0;       ///< first t* with P* > 0.05 (NaN if never)
+  double peak = 0;          ///< largest P* before t* = 4 (the first impact)
+  double t_peak = 0;        ///< its t*
+  double level = 0;         ///< mean P* over t* in [3.5, 5]: the water piled against the wall
+  double low_fraction = 0;  ///< share of samples with P* < 0.02 from arrival + 0.1 to t* = 6
+};
+ImpactFigures impactFigures(const Series& pstar);
+
+/// The two numeric columns of a whitespace table ('#' lines skipped); empty
+/// when the file cannot be read.
+Series readTwoColumns(const std::string& path);
+
+/// Least-squares amplitudes of the standing-wave modes cos(n pi x / L),
+/// n = 0 .. modes, from surface levels eta at the points x of a tank of
+/// length L (n = 0 is the mean level). Needs more points than modes + 1.
+std::vector<double> standingModes(const std::vector<double>& x, const std::vector<double>& eta, double L, int modes);
+
+/// A decaying oscillation a(t) about zero: its period from the zero
+/// up-crossings, and its damping ratio from the half-cycle extrema,
+/// ln|a_k| = c - zeta omega t_k fitted by least squares (omega = 2 pi / T;
+/// zeta small). Only the first `cycles` periods after t0 are used.
+struct DecayFit {
+  double period = 0;        ///< mean spacing of the up-crossings [s] (NaN with fewer than two)
+  double damping_ratio = 0; ///< zeta (NaN with fewer than three extrema)
+  double first = 0;         ///< |a| of the first extremum used
+  double ratio = 0;         ///< |a| of the last extremum used over the first
+  int extrema = 0;          ///< half-cycle extrema used
+};
+DecayFit decayFit(const Series& a, double t0, double cycles);
+
+/// Mean and standard deviation of y over (t0, t1], each sample weighted by
+/// the step that ends at it (a run's steps need not be equal), and the
+/// largest |y - reference| there.
+struct WindowStats {
+  double mean = 0, std = 0, max_dev = 0;
+  std::size_t samples = 0;
+};
+WindowStats windowStats(const Series& s, double t0, double t1, double reference);
+
+}  // namespace mps2d::analysis

@@ -1,0 +1,395 @@
+// Issue 10's measurements of pressure, one table for every pressure scheme:
+//   dambreak  wall pressure of a dam break against Lobovsky et al. (2014),
+//             sensor 1 (data/dambreak_lobovsky.ini, the experiment's run in
+//             data/reference/lobovsky2014): impact peak, its arrival, the
+//             level after it, samples that fall to zero under water;
+//   held      the section-3.1 barge held at its draft in still water, the
+//             equation-of-motion model (data/still_water.ini +
+//             data/bodies_test/barge_equation_of_motion.ini, x, y and
+//             rotation locked): mean and noise of the hull force Fy against
+//             the weight over t in (1, 3] s;
+//   slosh     free sloshing (data/sloshing.ini): period and damping ratio of
+//             the first standing mode, fitted over 13 gauges, against linear
+//             theory;
+//   tank      the oscillating tank (data/oscillating_tank.ini) with both body
+//             models: RMS difference of their roll over t in [2, end] s as a
+//             fraction of the passive solid's roll amplitude (compare_bodies'
+//             figures).
+// A scheme is a named set of scene overrides ("solver.key=value", ...); the
+// built-in ones are listed by --list, others are given as NAME:key=value,...
+// Each run's HDF5/XDMF/CSV goes to OUT/SCHEME/CASE/, the table to
+// OUT/pressure_schemes.{csv,md}. A run that fails is reported with when and
+// why; the figures it allows are still computed from what it produced.
+#include <omp.h>
+
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "app/runner.hpp"
+#include "app/scene.hpp"
+#include "app/wait_policy.hpp"
+#include "benchmarks/pressure_analysis.hpp"
+#include "benchmarks/roll_analysis.hpp"
+#include "core/wave_gauges.hpp"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+using namespace mps2d;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846, kG = 9.81;
+
+struct Scheme {
+  std::string name, what;
+  std::vector<std::string> sets;
+};
+
+std::vector<Scheme> builtinSchemes() {
+  return {{"default", "the defaults (README, \"Where mps2d departs from the seed\")", {}},
+          {"seed", "the seed's recipe: eq 9 as written, no dummy pressure, re_n = 2.1 l0, no collisions",
+           {"solver.source=standard", "solver.dummy_pressure=none", "solver.re_number_density=2.1", "solver.collision=false"}},
+          {"compressible", "Ikeda et al. (2001) compressibility alpha = 1e-8 1/Pa in eq 9",
+           {"solver.compressibility=1e-8"}},
+          {"clip_dummies", "wet dummies' extrapolated pressure clipped at zero in the gradient (eq 4)",
+           {"solver.clip_negative_dummy_pressure=true"}},
+          {"elastic_collisions", "collisions with restitution 1 (no dissipation by the collision model)",
+           {"solver.collision_restitution=1.0"}}};
+}
+
+/// NAME (built-in) or NAME:key=value,key=value.
+Scheme parseScheme(const std::string& arg) {
+  const auto colon = arg.find(':');
+  if (colon == std::string::npos) {
+    for (const auto& s : builtinSchemes())
+      if (s.name == arg) return s;
+    std::string names;
+    for (const auto& s : builtinSchemes()) names += " " + s.name;
+    throw InputError("<command line>: --scheme " + arg + ": no such built-in scheme (built-in:" + names +
+                     "; or NAME:key=value,key=value)");
+  }
+  Scheme s{arg.substr(0, colon), "user-defined", {}};
+  if (s.name.empty()) throw InputError("<command line>: --scheme " + arg + ": empty name");
+  std::stringstream in(arg.substr(colon + 1));
+  for (std::string kv; std::getline(in, kv, ',');)
+    if (!kv.empty()) s.sets.push_back(kv);
+  s.what = "user-defined:";
+  for (const auto& kv : s.sets) s.what += " " + kv;
+  return s;
+}
+
+struct Options {
+  std::string out = "results/pressure_schemes";
+  double l0 = 0;  // 0: each scene's own
+  double tank_duration = 10.0;
+};
+
+std::string source(const std::string& rel) { return std::string(MPS2D_SOURCE_DIR) + "/" + rel; }
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// One run of a scene with the scheme's overrides, an observer called after
+/// every step, and its summary.
+RunSummary run(const SceneDescription& d, const fs::path& dir, const std::string& tag,
+               const std::function<void(const Simulation&, const StepReport&)>& observe) {
+  RunControl ctl;
+  ctl.command_line = "pressure_schemes " + tag;
+  ctl.on_step = observe;
+  std::fprintf(stderr, "running %s ...\n", tag.c_str());
+  const RunSummary s = runScene(d, dir, ctl);
+  if (!s.completed) std::fprintf(stderr, "  %s FAILED: %s\n", tag.c_str(), s.failure.c_str());
+  return s;
+}
+
+std::vector<std::string> withCommon(const Scheme& sc, const Options& o, std::vector<std::string> extra) {
+  std::vector<std::string> v = sc.sets;
+  v.push_back("output.snapshot_interval=0");
+  if (o.l0 > 0) v.push_back("domain.l0=" + std::to_string(o.l0));
+  v.insert(v.end(), extra.begin(), extra.end());
+  return v;
+}
+
+using Row = std::map<std::string, double>;
+
+double msPerStep(const RunSummary& s) { return s.steps > 0 ? 1e3 * s.wall_seconds / double(s.steps) : NAN; }
+
+std::string failureOf(const RunSummary& s, const std::string& c) {
+  return s.completed ? "" : c + ": " + s.failure;
+}
+
+// Lobovsky et al. (2014), H = 0.3 m, rho = 997 kg/m^3: sensor 1, 3 mm above
+// the floor on the downstream wall, as the scene's probe s1 reads it.
+std::string caseDambreak(const Scheme& sc, const Options& o, Row& r) {
+  const auto d = readScene(source("data/dambreak_lobovsky.ini"), withCommon(sc, o, {}));
+  const double rho = 997.0, H = 0.3;
+  const PressureProbe probe("s1", Vec2(1.61, 0.003), surfaceKernel(d.sim.l0));
+  analysis::Series p;
+  const auto s = run(d, fs::path(o.out) / sc.name / "dambreak", sc.name + " dambreak", [&](const Simulation& sim, const StepReport& st) {
+    p.t.push_back(st.time * std::sqrt(kG / H));
+    p.y.push_back(probe.pressure(sim.particles()) / (rho * kG * H));
+  });
+  const auto f = analysis::impactFigures(p);
+  r["impact_peak"] = f.peak;
+  r["impact_t_peak"] = f.t_peak;
+  r["impact_arrival"] = f.arrival;
+  r["impact_level"] = f.level;
+  r["impact_low_percent"] = 100.0 * f.low_fraction;
+  r["dambreak_ms_per_step"] = msPerStep(s);
+  return failureOf(s, "dambreak");
+}
+
+// The barge of section 3.1 held at its draft: the hull force of the
+// equation-of-motion model (eqs 16-17) must carry the weight, quietly.
+std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
+  const std::string text = readFile(source("data/still_water.ini")) + "\n" +
+                           readFile(source("data/bodies_test/barge_equation_of_motion.ini"));
+  const auto d = parseScene(text, "still_water.ini + barge_equation_of_motion.ini",
+                            withCommon(sc, o,
+                                       {"body.barge.lock_x=true", "body.barge.lock_y=true", "body.barge.lock_rotation=true",
+                                        "time.end_time=3"}));
+  const double weight = 500.0 * 0.3 * 0.1 * kG;  // rho_b W H g [N/m]
+  analysis::Series fy;
+  long column = -1;
+  const auto s = run(d, fs::path(o.out) / sc.name / "held", sc.name + " held", [&](const Simulation& sim, const StepReport& st) {
+    const auto& b = *sim.bodies().front();
+    if (column < 0) {
+      const auto cols = b.seriesColumns();
+      for (std::size_t k = 0; k < cols.size(); ++k)
+        if (cols[k] == "Fy") column = long(k);
+      if (column < 0) throw std::runtime_error("the body writes no Fy column");
+    }
+    std::vector<double> row;
+    b.appendSeries(row);
+    fy.t.push_back(st.time);
+    fy.y.push_back(row[std::size_t(column)]);
+  });
+  const auto w = analysis::windowStats(fy, 1.0, 3.0, weight);
+  r["held_mean_over_weight"] = w.mean / weight;
+  r["held_std_percent"] = 100.0 * w.std / weight;
+  r["held_max_dev_percent"] = 100.0 * w.max_dev / weight;
+  r["held_ms_per_step"] = msPerStep(s);
+  return failureOf(s, "held");
+}
+
+// Free sloshing: the first mode's amplitude from the 13 gauges at every
+// step; its period against linear theory and its damping ratio over six
+// periods.
+std::string caseSlosh(const Scheme& sc, const Options& o, Row& r) {
+  const auto d = readScene(source("data/sloshing.ini"), withCommon(sc, o, {}));
+  const double L = 0.7, h = 0.3, k = kPi / L;
+  const double T1 = 2 * kPi / std::sqrt(kG * k * std::tanh(k * h));
+  std::vector<double> xs;
+  for (const auto& g : d.gauges) xs.push_back(d.vm.at("gauge." + g + ".x").as<double>());
+  const auto kern = surfaceKernel(d.sim.l0);
+  analysis::Series a1;
+  const auto s = run(d, fs::path(o.out) / sc.name / "slosh", sc.name + " slosh", [&](const Simulation& sim, const StepReport& st) {
+    std::vector<double> eta;
+    for (double x : xs) eta.push_back(freeSurfaceLevel(sim.particles(), kern, x));
+    a1.t.push_back(st.time);
+    a1.y.push_back(analysis::standingModes(xs, eta, L, 3)[1]);
+  });
+  const auto f = analysis::decayFit(a1, 0.0, 6.0);
+  r["slosh_period_s"] = f.period;
+  r["slosh_linear_period_s"] = T1;
+  r["slosh_damping_ratio"] = f.damping_ratio;
+  r["slosh_amplitude_m"] = f.first;
+  r["slosh_ratio_6_periods"] = f.ratio;
+  r["slosh_ms_per_step"] = msPerStep(s);
+  return failureOf(s, "slosh");
+}
+
+// The oscillating tank with both models (seed Fig. 10): how far apart their
+// roll histories are, against the roll amplitude.
+std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
+  std::map<std::string, analysis::Series> roll;
+  std::map<std::string, RunSummary> sum;
+  std::string fail;
+  for (const std::string model : {"passive_solid", "equation_of_motion"}) {
+    const auto d = readScene(source("data/oscillating_tank.ini"),
+                             withCommon(sc, o, {"body.barge.model=" + model, "time.end_time=" + std::to_string(o.tank_duration)}));
+    auto& y = roll[model];
+    sum[model] = run(d, fs::path(o.out) / sc.name / ("tank_" + model), sc.name + " tank " + model,
+                     [&](const Simulation& sim, const StepReport& st) {
+                       y.t.push_back(st.time);
+                       y.y.push_back(sim.bodies().front()->state().angle);
+                     });
+    if (!sum[model].completed) fail += (fail.empty() ? "" : "; ") + failureOf(sum[model], "tank " + model);
+  }
+  const double h = 0.005, t_from = std::min(2.0, 0.2 * o.tank_duration), deg = 180.0 / kPi;
+  const auto& ps = roll["passive_solid"];
+  const auto& es = roll["equation_of_motion"];
+  const double t_end = std::min(ps.t.empty() ? 0.0 : ps.t.back(), es.t.empty() ? 0.0 : es.t.back());
+  if (t_end > t_from + 2.0) {
+    const auto a = analysis::resample(ps, t_from, t_end, h), b = analysis::resample(es, t_from, t_end, h);
+    auto amplitude = [&](const std::vector<double>& y) {
+      const auto amps = analysis::amplitudesPerPeriod(y, h, 1.0);  // the forcing period, 1 s
+      const std::size_t last = std::min<std::size_t>(3, amps.size());
+      double m = 0;
+      for (std::size_t q = amps.size() - last; q < amps.size(); ++q) m += amps[q] / double(last);
+      return m;
+    };
+    const double amp = amplitude(a);
+    r["tank_roll_amplitude_passive_deg"] = amp * deg;
+    r["tank_roll_amplitude_eom_deg"] = amplitude(b) * deg;
+    r["tank_rms_difference_deg"] = analysis::rmsDifference(a, b) * deg;
+    r["tank_rms_difference_percent"] = 100.0 * analysis::rmsDifference(a, b) / amp;
+    r["tank_window_end_s"] = t_end;
+  }
+  r["tank_ms_per_step"] = 0.5 * (msPerStep(sum["passive_solid"]) + msPerStep(sum["equation_of_motion"]));
+  return fail;
+}
+
+const std::vector<std::string> kCases = {"dambreak", "held", "slosh", "tank"};
+
+// ------------------------------------------------------------ the table
+
+const std::vector<std::string> kColumns = {
+    "impact_peak", "impact_t_peak", "impact_arrival", "impact_level", "impact_low_percent", "dambreak_ms_per_step",
+    "held_mean_over_weight", "held_std_percent", "held_max_dev_percent", "held_ms_per_step", "slosh_period_s",
+    "slosh_linear_period_s", "slosh_damping_ratio", "slosh_amplitude_m", "slosh_ratio_6_periods", "slosh_ms_per_step",
+    "tank_roll_amplitude_passive_deg", "tank_roll_amplitude_eom_deg", "tank_rms_difference_deg",
+    "tank_rms_difference_percent", "tank_window_end_s", "tank_ms_per_step"};
+
+std::string num(const Row& r, const std::string& k, int digits) {
+  const auto it = r.find(k);
+  if (it == r.end() || !std::isfinite(it->second)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, it->second);
+  return b;
+}
+
+void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows, const std::vector<std::string>& fails,
+                const fs::path& out) {
+  std::ofstream csv(out / "pressure_schemes.csv");
+  std::ofstream md(out / "pressure_schemes.md");
+  if (!csv || !md) throw std::runtime_error("cannot write the table in " + out.string());
+  csv << "scheme,overrides";
+  for (const auto& c : kColumns) csv << "," << c;
+  csv << ",failure\n";
+  csv.precision(10);
+  for (std::size_t i = 0; i < schemes.size(); ++i) {
+    std::string sets;
+    for (const auto& kv : schemes[i].sets) sets += (sets.empty() ? "" : " ") + kv;
+    csv << schemes[i].name << ",\"" << sets << "\"";
+    for (const auto& c : kColumns) csv << "," << (rows[i].count(c) ? rows[i].at(c) : NAN);
+    csv << ",\"" << fails[i] << "\"\n";
+  }
+  md << "Dam break: Lobovsky et al. (2014) sensor 1, P* = p/(rho g H), t* = t sqrt(g/H); the experiment's run "
+        "peaks at 3.04 (t* 2.58), arrives at 2.443, level 0.681; its 100 runs' median peak 3.12 "
+        "(2.5-97.5 %: 2.56-4.46). Held: the goal is a standard deviation of at most 1 % of the weight and a mean "
+        "within 0.5 %. Sloshing: the goal is a damping ratio of at most 0.005 and the period within 2 % of linear "
+        "theory. Tank: the goal is an RMS roll difference of at most 10 % of the amplitude.\n\n";
+  md << "| scheme | peak P* (t*) | arrival t* | level P* | below 0.02 | held Fy mean/W | held std / max dev | "
+        "slosh T / T_lin | slosh zeta | slosh ratio 6 T | tank amplitude P / EoM | tank rms diff | ms/step D/H/S/T |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < schemes.size(); ++i) {
+    const Row& r = rows[i];
+    md << "| " << schemes[i].name << " | " << num(r, "impact_peak", 2) << " (" << num(r, "impact_t_peak", 2) << ") | "
+       << num(r, "impact_arrival", 3) << " | " << num(r, "impact_level", 3) << " | " << num(r, "impact_low_percent", 1)
+       << " % | " << num(r, "held_mean_over_weight", 4) << " | " << num(r, "held_std_percent", 2) << " / "
+       << num(r, "held_max_dev_percent", 1) << " % | " << num(r, "slosh_period_s", 3) << " / "
+       << num(r, "slosh_linear_period_s", 3) << " s | " << num(r, "slosh_damping_ratio", 4) << " | "
+       << num(r, "slosh_ratio_6_periods", 3) << " | " << num(r, "tank_roll_amplitude_passive_deg", 1) << " / "
+       << num(r, "tank_roll_amplitude_eom_deg", 1) << " deg | " << num(r, "tank_rms_difference_deg", 2) << " deg ("
+       << num(r, "tank_rms_difference_percent", 1) << " %) | " << num(r, "dambreak_ms_per_step", 1) << " / "
+       << num(r, "held_ms_per_step", 1) << " / " << num(r, "slosh_ms_per_step", 1) << " / "
+       << num(r, "tank_ms_per_step", 1) << " |\n";
+  }
+  md << "\n";
+  for (std::size_t i = 0; i < schemes.size(); ++i) {
+    std::string sets;
+    for (const auto& kv : schemes[i].sets) sets += (sets.empty() ? "" : " ") + ("`" + kv + "`");
+    md << "- **" << schemes[i].name << "**: " << schemes[i].what << (sets.empty() ? "" : " (" + sets + ")") << ".";
+    if (!fails[i].empty()) md << " Failed: " << fails[i] << ".";
+    md << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
+  Options o;
+  std::vector<std::string> scheme_args, case_args;
+  int threads = 0;
+  po::options_description desc(
+      "pressure_schemes: issue 10's four measurements of pressure (dam-break wall pressure against Lobovsky et al. "
+      "2014, the held barge's force noise, free-sloshing period and damping, the two body models' roll difference) "
+      "for each pressure scheme, in one table");
+  desc.add_options()("help,h", "this help")("list", "print the built-in schemes and the cases")(
+      "scheme", po::value(&scheme_args)->composing(),
+      "a built-in scheme by name, or NAME:key=value,key=value (repeatable; default: every built-in one)")(
+      "case", po::value(&case_args)->composing(), "dambreak, held, slosh or tank (repeatable; default: all four)")(
+      "l0", po::value(&o.l0), "particle spacing of every run [m] (default: the scenes', 0.01)")(
+      "tank-duration", po::value(&o.tank_duration), "simulated time of each oscillating-tank run [s] (default 10)")(
+      "threads", po::value(&threads), "OpenMP threads (default: all, or OMP_NUM_THREADS)")(
+      "out,o", po::value(&o.out), "output folder (default results/pressure_schemes)");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "pressure_schemes: <command line>: " << e.what() << "\n" << desc;
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << desc;
+    return 0;
+  }
+  try {
+    if (vm.count("list")) {
+      for (const auto& s : builtinSchemes()) std::printf("%-20s %s\n", s.name.c_str(), s.what.c_str());
+      std::printf("cases: dambreak held slosh tank\n");
+      return 0;
+    }
+    std::vector<Scheme> schemes;
+    for (const auto& a : scheme_args) schemes.push_back(parseScheme(a));
+    if (schemes.empty()) schemes = builtinSchemes();
+    std::vector<std::string> cases = case_args.empty() ? kCases : case_args;
+    for (const auto& c : cases)
+      if (std::find(kCases.begin(), kCases.end(), c) == kCases.end())
+        throw InputError("<command line>: --case " + c + ": no such case (dambreak, held, slosh, tank)");
+    if (!(o.tank_duration >= 4.0))
+      throw InputError("<command line>: --tank-duration " + std::to_string(o.tank_duration) + ": at least 4 s");
+    if (vm.count("l0") && !(o.l0 > 0))
+      throw InputError("<command line>: --l0 " + std::to_string(o.l0) + ": must be positive");
+    if (threads > 0) omp_set_num_threads(threads);
+    fs::create_directories(o.out);
+    std::vector<Row> rows(schemes.size());
+    std::vector<std::string> fails(schemes.size());
+    for (std::size_t i = 0; i < schemes.size(); ++i) {
+      for (const auto& c : cases) {
+        const std::string f = c == "dambreak" ? caseDambreak(schemes[i], o, rows[i])
+                              : c == "held"   ? caseHeld(schemes[i], o, rows[i])
+                              : c == "slosh"  ? caseSlosh(schemes[i], o, rows[i])
+                                              : caseTank(schemes[i], o, rows[i]);
+        if (!f.empty()) fails[i] += (fails[i].empty() ? "" : "; ") + f;
+      }
+      // After every scheme, the schemes so far: a stopped sweep keeps what it measured.
+      writeTable({schemes.begin(), schemes.begin() + long(i) + 1}, rows, fails, o.out);
+    }
+    std::cout << readFile((fs::path(o.out) / "pressure_schemes.md").string());
+  } catch (const InputError& e) {
+    std::cerr << "pressure_schemes: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "pressure_schemes: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

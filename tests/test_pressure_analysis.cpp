@@ -1,0 +1,113 @@
+// The pressure-scheme benchmark's analysis (benchmarks/pressure_analysis) on
+// synthetic signals whose answers are known exactly: impact figures of a
+// made-up wall record, standing-wave modes of a sampled surface, the period
+// and damping ratio of a damped cosine, time-weighted window statistics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+
+#include "benchmarks/pressure_analysis.hpp"
+
+using namespace mps2d::analysis;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+Series sampled(double h, double t0, double t1, const std::function<double(double)>& f) {
+  Series s;
+  for (double t = t0; t <= t1 + 1e-12; t += h) s.t.push_back(t), s.y.push_back(f(t));
+  return s;
+}
+}  // namespace
+
+TEST(PressureAnalysis, ImpactFiguresOfAMadeUpRecord) {
+  // Dry until t* = 2.5, a triangular spike to 3.0 at t* = 2.6, then 0.7
+  // until t* = 5.5, then 0.01 (the wall dries) to t* = 7.
+  auto p = [](double t) {
+    if (t < 2.5) return 0.0;
+    if (t < 2.6) return 30.0 * (t - 2.5);
+    if (t < 2.7) return 3.0 - 23.0 * (t - 2.6);
+    if (t < 5.5) return 0.7;
+    return 0.01;
+  };
+  const ImpactFigures f = impactFigures(sampled(1e-3, 0.0, 7.0, p));
+  EXPECT_NEAR(f.arrival, 2.5 + 0.05 / 30.0, 2e-3);
+  EXPECT_NEAR(f.peak, 3.0, 0.03);
+  EXPECT_NEAR(f.t_peak, 2.6, 2e-3);
+  EXPECT_NEAR(f.level, 0.7, 1e-12);
+  // Below 0.02 from t* = 5.5 to 6 of the wet span from 2.60 to 6: 0.5/3.4.
+  EXPECT_NEAR(f.low_fraction, 0.5 / (6.0 - f.arrival - 0.1), 2e-3);
+}
+
+TEST(PressureAnalysis, ReadsTwoColumnsSkippingComments) {
+  const std::string path = testing::TempDir() + "/two_columns.dat";
+  {
+    std::ofstream o(path);
+    o << "# t* P*\n0.0 0.1\n\n0.5 0.25\n# note\n1.0 0.5\n";
+  }
+  const Series s = readTwoColumns(path);
+  ASSERT_EQ(s.t.size(), 3u);
+  EXPECT_EQ(s.t[1], 0.5);
+  EXPECT_EQ(s.y[2], 0.5);
+  EXPECT_TRUE(readTwoColumns(path + ".missing").t.empty());
+  std::remove(path.c_str());
+}
+
+TEST(PressureAnalysis, StandingModesOfASampledSurface) {
+  // eta = 0.3 + 0.02 cos(pi x/L) - 0.006 cos(3 pi x/L) over 13 gauges of a
+  // 0.7 m tank: the fit returns the amplitudes to round-off, and 0 for the
+  // modes not present.
+  const double L = 0.7;
+  std::vector<double> x, eta;
+  for (int i = 0; i < 13; ++i) {
+    x.push_back(0.05 + 0.05 * i);
+    eta.push_back(0.3 + 0.02 * std::cos(kPi * x.back() / L) - 0.006 * std::cos(3 * kPi * x.back() / L));
+  }
+  const auto a = standingModes(x, eta, L, 3);
+  ASSERT_EQ(a.size(), 4u);
+  EXPECT_NEAR(a[0], 0.3, 1e-12);
+  EXPECT_NEAR(a[1], 0.02, 1e-12);
+  EXPECT_NEAR(a[2], 0.0, 1e-12);
+  EXPECT_NEAR(a[3], -0.006, 1e-12);
+  EXPECT_THROW(standingModes({0.1, 0.2}, {0.3, 0.3}, L, 3), std::invalid_argument);
+}
+
+TEST(PressureAnalysis, DecayFitOfADampedCosine) {
+  // a = 0.025 exp(-zeta w t) cos(w t) with T = 1.013 s, zeta = 0.03 (the
+  // damping the issue measured) and 0.004 (near the goal), sampled every
+  // 1 ms for 8 s, plus a weak 0.547 s third mode that the extrema must not
+  // confuse with the first.
+  for (double zeta : {0.03, 0.004}) {
+    const double T = 1.013, w = 2 * kPi / T;
+    auto a = [&](double t) {
+      return 0.025 * std::exp(-zeta * w * t) * std::cos(w * std::sqrt(1 - zeta * zeta) * t) +
+             0.0005 * std::cos(2 * kPi * t / 0.547);
+    };
+    const DecayFit f = decayFit(sampled(1e-3, 0.0, 8.0, a), 0.0, 6.0);
+    EXPECT_NEAR(f.period, T / std::sqrt(1 - zeta * zeta), 2e-3 * T) << "zeta " << zeta;
+    EXPECT_NEAR(f.damping_ratio, zeta, 0.1 * zeta + 5e-4) << "zeta " << zeta;
+    EXPECT_EQ(f.extrema, 12) << "zeta " << zeta;
+    EXPECT_NEAR(f.ratio, std::exp(-zeta * w * 5.5 * T), 0.05) << "zeta " << zeta;
+  }
+  // A signal that never crosses zero has no period.
+  const DecayFit none = decayFit(sampled(1e-3, 0.0, 2.0, [](double t) { return 1.0 + t; }), 0.0, 6.0);
+  EXPECT_TRUE(std::isnan(none.period));
+}
+
+TEST(PressureAnalysis, WindowStatsAreTimeWeighted) {
+  // y = 1 on steps of 0.01 s over (0, 1], then y = 3 on one step of 1 s:
+  // time-weighted mean 2 over (0, 2], standard deviation 1; the largest
+  // deviation from 1 is 2.
+  Series s;
+  for (int i = 0; i <= 100; ++i) s.t.push_back(0.01 * i), s.y.push_back(1.0);
+  s.t.push_back(2.0), s.y.push_back(3.0);
+  const WindowStats w = windowStats(s, 0.0, 2.0, 1.0);
+  EXPECT_NEAR(w.mean, 2.0, 1e-12);
+  EXPECT_NEAR(w.std, 1.0, 1e-12);
+  EXPECT_EQ(w.max_dev, 2.0);
+  EXPECT_EQ(w.samples, 101u);
+  EXPECT_TRUE(std::isnan(windowStats(s, 5.0, 6.0, 0.0).mean));
+}
