@@ -99,29 +99,56 @@ double refinedExtreme(const std::vector<double>& y, std::size_t j, double level)
   return y0 - (yp - ym) * (yp - ym) / (8.0 * den) - level;
 }
 
-WaveSeparation separate(const std::vector<double>& x, const std::vector<cplx>& z, double k) {
+// Least squares over the gauges of z_j = A e^{-i ka x_j} + B e^{-i kb x_j}:
+// two progressive components of wavenumbers ka and kb (> 0 travelling in
+// +x, < 0 in -x), with the complex amplitudes A, B at x = 0 (the phase
+// convention of the header). With the unit columns a_j = e^{-i ka x_j},
+// b_j = e^{-i kb x_j} the normal equations are
+//   [N G; conj G N] (A, B) = (sum conj(a_j) z_j, sum conj(b_j) z_j),
+//   G = sum conj(a_j) b_j,
+// solved in closed form (det = N^2 - |G|^2 > 0 unless every a_j / b_j is
+// the same). |G| / N is the conditioning: 1 when the gauges cannot tell
+// the two apart. Exact for two gauges (residual 0); Goda & Suzuki (1976)
+// and Mansard & Funke (1980) are the case kb = -ka, the bound and free
+// harmonics the case ka = n k, kb = k(n omega). The callers check the
+// conditioning against their own limit.
+struct TwoWaves {
+  cplx a, b;                  // A and B
+  double conditioning = 0.0;  // |G| / N
+  double residual = 0.0;      // RMS of z_j - A a_j - B b_j
+};
+TwoWaves twoWavenumbers(const std::vector<double>& x, const std::vector<cplx>& z, double ka, double kb) {
   const double N = double(x.size());
-  cplx G12 = 0.0, r1 = 0.0, r2 = 0.0;
+  cplx G = 0.0, ra = 0.0, rb = 0.0;
   for (std::size_t j = 0; j < x.size(); ++j) {
-    const cplx e = std::polar(1.0, k * x[j]);  // e^{i k x}
-    G12 += e * e;
-    r1 += e * z[j];
-    r2 += std::conj(e) * z[j];
+    const cplx ea = std::polar(1.0, -ka * x[j]), eb = std::polar(1.0, -kb * x[j]);
+    G += std::conj(ea) * eb;
+    ra += std::conj(ea) * z[j];
+    rb += std::conj(eb) * z[j];
   }
-  const double det = N * N - std::norm(G12);
+  const double det = N * N - std::norm(G);
+  TwoWaves out;
+  out.a = (N * ra - G * rb) / det;
+  out.b = (N * rb - std::conj(G) * ra) / det;
+  out.conditioning = std::abs(G) / N;
+  double res = 0.0;
+  for (std::size_t j = 0; j < x.size(); ++j)
+    res += std::norm(z[j] - out.a * std::polar(1.0, -ka * x[j]) - out.b * std::polar(1.0, -kb * x[j]));
+  out.residual = std::sqrt(res / N);
+  return out;
+}
+
+// Incident (+x, e^{-i k x}) and reflected (-x, e^{+i k x}) waves.
+WaveSeparation separate(const std::vector<double>& x, const std::vector<cplx>& z, double k) {
+  const TwoWaves f = twoWavenumbers(x, z, k, -k);
   WaveSeparation out;
-  out.incident = (N * r1 - G12 * r2) / det;
-  out.reflected = (N * r2 - std::conj(G12) * r1) / det;
+  out.incident = f.a;
+  out.reflected = f.b;
   out.incident_amplitude = std::abs(out.incident);
   out.reflected_amplitude = std::abs(out.reflected);
   out.reflection_coefficient = out.reflected_amplitude / out.incident_amplitude;
-  out.conditioning = std::abs(G12) / N;
-  double res = 0.0;
-  for (std::size_t j = 0; j < x.size(); ++j) {
-    const cplx e = std::polar(1.0, k * x[j]);
-    res += std::norm(z[j] - out.incident * std::conj(e) - out.reflected * e);
-  }
-  out.residual = std::sqrt(res / N);
+  out.conditioning = f.conditioning;
+  out.residual = f.residual;
   return out;
 }
 
@@ -361,28 +388,16 @@ BoundFree separateBoundFree(const std::vector<double>& x, const std::vector<std:
                                   " positions and " + std::to_string(z.size()) + " amplitudes");
   if (!(std::isfinite(k_bound) && std::isfinite(k_free) && k_bound > 0.0 && k_free > 0.0))
     fail("separateBoundFree", "wavenumbers must be finite and > 0");
-  // Normal equations of the 2-column system [e_b e_f] (B, F)^T = z.
-  const double N = double(x.size());
-  cplx G = 0.0, rb = 0.0, rf = 0.0;
-  for (std::size_t j = 0; j < x.size(); ++j) {
-    const cplx eb = std::polar(1.0, -k_bound * x[j]), ef = std::polar(1.0, -k_free * x[j]);
-    G += std::conj(eb) * ef;
-    rb += std::conj(eb) * z[j];
-    rf += std::conj(ef) * z[j];
-  }
-  BoundFree out;
-  out.conditioning = std::abs(G) / N;
-  if (out.conditioning > separationConditioningLimit())
+  const TwoWaves f = twoWavenumbers(x, z, k_bound, k_free);
+  if (f.conditioning > separationConditioningLimit())
     fail("separateBoundFree", "the gauges span too little of the beat length " +
                                   num(2.0 * M_PI / std::abs(k_free - k_bound)) + " m (conditioning " +
-                                  num(out.conditioning) + ")");
-  const double det = N * N - std::norm(G);
-  out.bound = (N * rb - G * rf) / det;
-  out.free = (N * rf - std::conj(G) * rb) / det;
-  double res = 0.0;
-  for (std::size_t j = 0; j < x.size(); ++j)
-    res += std::norm(z[j] - out.bound * std::polar(1.0, -k_bound * x[j]) - out.free * std::polar(1.0, -k_free * x[j]));
-  out.residual = std::sqrt(res / N);
+                                  num(f.conditioning) + ")");
+  BoundFree out;
+  out.bound = f.a;
+  out.free = f.b;
+  out.conditioning = f.conditioning;
+  out.residual = f.residual;
   return out;
 }
 
