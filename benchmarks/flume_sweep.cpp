@@ -167,6 +167,16 @@ using Row = std::map<std::string, std::string>;
 Row readResult(const fs::path& dir);
 double val(const Row& r, const std::string& k);
 
+/// The paddle's stroke gain in a case's scene: 1 (the wavemaker's default)
+/// when the scene and --set leave it unset.
+double strokeGain(const SceneDescription& d) {
+  const std::string k = "wavemaker.paddle.stroke_gain";
+  return d.vm.count(k) ? d.vm[k].as<double>() : 1.0;
+}
+/// The stroke gain a result row was run with: 1 for a result from before
+/// the column was written (the gain was not settable then).
+double strokeGain(const Row& r) { return r.count("stroke_gain") ? val(r, "stroke_gain") : 1.0; }
+
 /// The stroke gain that brings wave c's incident height at 5 m (gauge g5,
 /// no body) to the paddle's target: the calibration sweep's gain times
 /// target / measured. Heights are linear in the stroke to first order, so
@@ -181,7 +191,7 @@ double calibratedGain(const Options& o, const Case& c, double l0, double target)
     throw InputError(f + ": l0_m = " + r.at("l0_m") + ", this sweep's l0 = " + num(l0) +
                      ": calibrate at the spacing you run (the losses depend on it)");
   if (r.at("body") != "none") throw InputError(f + ": body = " + r.at("body") + ": the calibration is the empty flume's");
-  const double H5 = val(r, "H_g5_m"), g_old = r.count("stroke_gain") ? val(r, "stroke_gain") : 1.0;
+  const double H5 = val(r, "H_g5_m"), g_old = strokeGain(r);
   if (!(H5 > 0) || !std::isfinite(H5) || !(g_old > 0))
     throw InputError(f + ": H_g5_m = " + r.at("H_g5_m") + ": no incident height to calibrate on");
   if (!(target > 0))
@@ -444,8 +454,7 @@ int reanalyse(const Options& o, const std::vector<int>& cases) {
       continue;
     }
     const Row old = readResult(dir);
-    const double gain = cs.d.vm.count("wavemaker.paddle.stroke_gain") ? cs.d.vm["wavemaker.paddle.stroke_gain"].as<double>() : 1.0;
-    const double old_gain = old.count("stroke_gain") ? val(old, "stroke_gain") : 1.0;
+    const double gain = strokeGain(cs.d), old_gain = strokeGain(old);
     if (std::abs(val(old, "l0_m") - cs.d.sim.l0) > 1e-12 || std::abs(val(old, "duration_s") - o.duration) > 1e-9 ||
         std::abs(old_gain - gain) > 1e-12 * gain || old.at("body") != c.body)
       throw InputError((dir / "result.csv").string() + ": run with l0 " + old.at("l0_m") + ", duration " +
@@ -491,7 +500,7 @@ int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Wind
   put("body", c.body);
   put("l0_m", num(d.sim.l0));
   put("duration_s", num(o.duration));
-  put("stroke_gain", exact(d.vm.count("wavemaker.paddle.stroke_gain") ? d.vm["wavemaker.paddle.stroke_gain"].as<double>() : 1.0));
+  put("stroke_gain", exact(strokeGain(d)));
   put("table1_wavelength_m", num(c.wave.wavelength));
   put("target_wavelength_m", exact(L));
   put("group_velocity_m_s", exact(w.cg));
@@ -770,7 +779,7 @@ int collect(const std::string& outdir) {
         << exact(H16) << "," << exact(kt(H14, H1in)) << "," << exact(kt(H16, H1in)) << "," << r.at("measured_period_s")
         << "," << r.at("absorber_reflection") << "," << r.at("body") << "," << r.at("window_start_s") << ","
         << r.at("window_end_s") << "," << r.at("reflection_window_start_s") << "," << r.at("l0_m") << ","
-        << r.at("duration_s") << "," << (r.count("stroke_gain") ? r.at("stroke_gain") : "1") << "," << opt("hold");
+        << r.at("duration_s") << "," << exact(strokeGain(r)) << "," << opt("hold");
     for (const char* m : kMotion) csv << "," << opt(m);
     for (const char* m : {"second_bound_m", "second_stokes_bound_m", "second_free_m", "free_second_to_first"}) csv << "," << opt(m);
     csv << "," << r.at("particles") << "," << r.at("steps") << "," << r.at("wall_s") << "\n";
@@ -778,7 +787,7 @@ int collect(const std::string& outdir) {
     tab << "| " << r.at("tide") << " | " << r.at("depth_m") << " | " << r.at("period_s") << " | "
         << r.at("prototype_period_s") << " | " << r.at("table1_wavelength_m") << " | " << f(val(r, "target_wavelength_m"), 4) << " | " << f(Lm, 4) << " | " << f(L3, 4) << " | "
         << f(Hin, 3) << " | " << f(H4, 3) << " | " << f(H6, 3) << " | " << f(kt4, 3) << " | " << f(kt6, 3) << " | "
-        << f(val(r, "absorber_reflection"), 2) << " | " << r.at("body") << " | " << f(r.count("stroke_gain") ? val(r, "stroke_gain") : 1.0, 4) << " | " << f(val(r, "window_start_s"), 4)
+        << f(val(r, "absorber_reflection"), 2) << " | " << r.at("body") << " | " << f(strokeGain(r), 4) << " | " << f(val(r, "window_start_s"), 4)
         << "-" << f(val(r, "window_end_s"), 4) << " | " << f(val(r, "wall_s"), 4) << " |\n";
     if (r.count("roll_mean_deg"))
       motion << "| " << r.at("tide") << " | " << r.at("prototype_period_s") << " | " << r.at("body") << " | " << opt("hold")
