@@ -184,6 +184,17 @@ SampleRange windowSamples(const UniformSeries& s, double ta, double tb) {
   return r;
 }
 
+std::optional<double> windowEndBefore(double ta, double tb, double t_stop, double period, double min_periods) {
+  if (!(std::isfinite(period) && period > 0.0)) fail("windowEndBefore", "period must be > 0, got " + num(period));
+  if (!(std::isfinite(min_periods) && min_periods > 0.0))
+    fail("windowEndBefore", "min_periods must be > 0, got " + num(min_periods));
+  if (!(ta < tb)) fail("windowEndBefore", "empty window [" + num(ta) + ", " + num(tb) + "]");
+  if (!std::isfinite(t_stop)) fail("windowEndBefore", "stop time must be finite, got " + num(t_stop));
+  const double end = std::min(tb, t_stop - period);
+  if (end - ta < min_periods * period) return std::nullopt;
+  return end;
+}
+
 ZeroCrossingStats zeroUpCrossing(const UniformSeries& s, double ta, double tb, double hysteresis) {
   if (!(std::isfinite(hysteresis) && hysteresis >= 0.0))
     fail("zeroUpCrossing", "hysteresis must be >= 0, got " + num(hysteresis));

@@ -23,6 +23,7 @@
 //   Conf., ASCE, 154-172.
 #include <complex>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 namespace mps2d::analysis {
@@ -42,6 +43,19 @@ struct SampleRange {
   std::size_t first = 0, last = 0;
 };
 SampleRange windowSamples(const UniformSeries& s, double ta, double tb);
+
+// ------------------------------------------------- a record cut short
+
+/// The end of the analysis window [ta, tb] of a record that stops early,
+/// at t_stop (a run that failed there): min(tb, t_stop - period), one
+/// period before the stop so that the failure's onset (a blow-up grows
+/// over the steps before it) is left out; nullopt when that leaves less
+/// than min_periods periods after ta (nothing worth analysing: a mean
+/// zero-crossing height needs complete waves). Throws
+/// std::invalid_argument when period or min_periods is not > 0, ta >= tb
+/// or t_stop is not finite.
+std::optional<double> windowEndBefore(double ta, double tb, double t_stop, double period,
+                                      double min_periods = 2.0);
 
 // ------------------------------------------------------------ zero crossing
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -253,6 +254,32 @@ TEST(WaveAnalysis, BadWindowsThrow) {
   const auto r = windowSamples(s, 2.0, 3.0);
   EXPECT_EQ(r.first, 100u);
   EXPECT_EQ(r.last, 201u);
+}
+
+// The window of a record cut short (a failed run, flume_sweep's partial
+// analysis): cut to one period before the stop, and only when two periods
+// of it remain. Window [10, 20] s, period 2 s: stopping at 25 s leaves the
+// window whole (one period before the stop is after its end), at 18 s it
+// ends at 16 s, at 16 s it ends at 14 s (exactly two periods: kept), just
+// before 16 s less than two periods remain (nothing). The values are sums
+// and differences of small integers, exact in binary.
+TEST(WaveAnalysis, WindowEndBeforeAStop) {
+  EXPECT_EQ(windowEndBefore(10.0, 20.0, 25.0, 2.0), std::optional<double>(20.0));
+  EXPECT_EQ(windowEndBefore(10.0, 20.0, 22.0, 2.0), std::optional<double>(20.0));
+  EXPECT_EQ(windowEndBefore(10.0, 20.0, 18.0, 2.0), std::optional<double>(16.0));
+  EXPECT_EQ(windowEndBefore(10.0, 20.0, 16.0, 2.0), std::optional<double>(14.0));
+  EXPECT_FALSE(windowEndBefore(10.0, 20.0, 15.96875, 2.0).has_value());
+  EXPECT_FALSE(windowEndBefore(10.0, 20.0, 11.0, 2.0).has_value());  // stopped inside the window's first period
+  EXPECT_FALSE(windowEndBefore(10.0, 20.0, 5.0, 2.0).has_value());   // before the window
+  // A window shorter than two periods is never enough, however late the stop.
+  EXPECT_FALSE(windowEndBefore(10.0, 13.0, 30.0, 2.0).has_value());
+  // min_periods: one period suffices.
+  EXPECT_EQ(windowEndBefore(10.0, 20.0, 14.0, 2.0, 1.0), std::optional<double>(12.0));
+  EXPECT_FALSE(windowEndBefore(10.0, 20.0, 13.5, 2.0, 1.0).has_value());
+  EXPECT_THROW(windowEndBefore(10.0, 20.0, 18.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(windowEndBefore(10.0, 20.0, 18.0, 2.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(windowEndBefore(20.0, 10.0, 18.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(windowEndBefore(10.0, 20.0, std::nan(""), 2.0), std::invalid_argument);
 }
 
 // The orbit of a point whose x and y oscillate at one frequency, against
