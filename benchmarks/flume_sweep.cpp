@@ -286,7 +286,12 @@ Window windowOf(const SceneDescription& d, double period, double depth, double d
 
 // ------------------------------------------------------------ one case
 
-std::map<std::string, analysis::Series> readSeries(const fs::path& csv, const std::vector<std::string>& want) {
+/// Columns of a series CSV (its first column the time): every column of
+/// `want` (std::runtime_error naming the file and the column when one is
+/// missing) and those of `optional` the file has (the caller decides what
+/// a missing one means).
+std::map<std::string, analysis::Series> readSeries(const fs::path& csv, const std::vector<std::string>& want,
+                                                   const std::vector<std::string>& optional = {}) {
   std::ifstream in(csv);
   if (!in) throw std::runtime_error("cannot read " + csv.string());
   std::string line;
@@ -294,13 +299,18 @@ std::map<std::string, analysis::Series> readSeries(const fs::path& csv, const st
   std::vector<std::string> cols;
   std::stringstream hs(line);
   for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
-  std::map<std::string, std::size_t> at;
+  std::vector<std::pair<std::string, std::size_t>> at;  // (column, its index), in the order asked
   for (const auto& w : want) {
     const auto it = std::find(cols.begin(), cols.end(), w);
     if (it == cols.end()) throw std::runtime_error(csv.string() + ": no column " + w);
-    at[w] = std::size_t(it - cols.begin());
+    at.emplace_back(w, std::size_t(it - cols.begin()));
+  }
+  for (const auto& w : optional) {
+    const auto it = std::find(cols.begin(), cols.end(), w);
+    if (it != cols.end()) at.emplace_back(w, std::size_t(it - cols.begin()));
   }
   std::map<std::string, analysis::Series> s;
+  for (const auto& [w, i] : at) s[w];  // a column with no rows is there, empty
   std::vector<double> row(cols.size());
   while (std::getline(in, line)) {
     const char* p = line.c_str();
@@ -309,9 +319,9 @@ std::map<std::string, analysis::Series> readSeries(const fs::path& csv, const st
       row[i] = std::strtod(p, &e);
       p = *e == ',' ? e + 1 : e;
     }
-    for (const auto& w : want) {
+    for (const auto& [w, i] : at) {
       s[w].t.push_back(row[0]);
-      s[w].y.push_back(row[at[w]]);
+      s[w].y.push_back(row[i]);
     }
   }
   return s;
@@ -365,26 +375,43 @@ struct CaseRun {
 /// analyse (nullopt).
 std::optional<Window> windowBefore(const Window& w, const CaseRun& run, double period) {
   if (run.failure.empty()) return w;
+  const auto tb = analysis::windowEndBefore(w.ta, w.tb, run.sim_time, period, 2.0);
+  if (!tb) return std::nullopt;
   Window cut = w;
-  cut.tb = std::min(w.tb, run.sim_time - period);
-  cut.end = std::min(w.end, run.sim_time - period);
-  if (cut.tb - cut.ta < 2.0 * period) return std::nullopt;
+  cut.tb = *tb;
+  cut.end = std::min(w.end, run.sim_time - period);  // the absorber's reflection window too
   return cut;
 }
 
-/// The gauge columns the analysis reads: g4, g5, g6 and, when the scene has
-/// them, the reflection triple's r1 and r2.
-std::vector<std::string> gaugeColumns(const SceneDescription& d, bool& triple) {
-  std::vector<std::string> gauges;
+/// Why windowBefore gave nothing: said when a failed run is not analysed.
+std::string notAnalysed(const Window& w, const CaseRun& run, double period) {
+  return "not analysed: the run failed at t = " + num(run.sim_time, 5) + " s; the window [" + num(w.ta, 4) + ", " +
+         num(w.tb, 4) + "] s up to one period before that (" + num(run.sim_time - period, 5) +
+         " s) holds less than two periods (" + num(2.0 * period, 4) + " s)";
+}
+
+/// The gauge columns the analysis reads: g4, g5, g6 (InputError naming the
+/// scene and key when one is missing) and, when the scene has them, the
+/// reflection triple's r1 and r2.
+struct GaugeColumns {
+  std::vector<std::string> columns;  ///< gauge_g4, gauge_g5, gauge_g6[, gauge_r1, gauge_r2]
+  bool triple = false;               ///< r1 and r2 are there (the absorber's reflection is measured)
+};
+GaugeColumns gaugeColumns(const SceneDescription& d) {
+  GaugeColumns g;
   for (const auto& n : kGauges) {
     key(d, "gauge." + n + ".x");
-    gauges.push_back("gauge_" + n);
+    g.columns.push_back("gauge_" + n);
   }
-  triple = d.vm.count("gauge.r1.x") && d.vm.count("gauge.r2.x");
-  if (triple)
-    for (const auto& n : {"r1", "r2"}) gauges.push_back(std::string("gauge_") + n);
-  return gauges;
+  g.triple = d.vm.count("gauge.r1.x") && d.vm.count("gauge.r2.x");
+  if (g.triple)
+    for (const auto& n : {"r1", "r2"}) g.columns.push_back(std::string("gauge_") + n);
+  return g;
 }
+
+/// The analysis needs the gauges g4, g5 and g6: a scene without one fails
+/// here (InputError), before its run, not after it.
+void checkGauges(const SceneDescription& d) { gaugeColumns(d); }
 
 int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Window& w, const fs::path& dir,
                 const CaseRun& run);
@@ -395,8 +422,7 @@ int runCase(const Options& o, int k) {
   CaseScene cs = caseScene(o, c);
   const auto& d = cs.d;
   const Window w = checkedWindow(o, c, cs);
-  bool triple = false;
-  gaugeColumns(d, triple);
+  checkGauges(d);
   const fs::path dir = fs::path(o.out) / ("case_" + std::to_string(k));
   fs::create_directories(dir);
   fs::remove(dir / "result.csv");
@@ -412,7 +438,10 @@ int runCase(const Options& o, int k) {
   const CaseRun run{sum.csv, sum.sim_time, sum.wall_seconds, sum.steps, sum.particles, sum.failure};
   if (!sum.completed) {
     std::fprintf(stderr, "case %d: the run failed: %s\n", k, sum.failure.c_str());
-    if (!windowBefore(w, run, c.wave.period)) return 1;
+    if (!windowBefore(w, run, c.wave.period)) {
+      std::fprintf(stderr, "case %d: %s\n", k, notAnalysed(w, run, c.wave.period).c_str());
+      return 1;
+    }
     std::fprintf(stderr, "case %d: analysed up to one period before the failure\n", k);
   }
   return analyseCase(o, c, cs, w, dir, run);
@@ -427,6 +456,24 @@ double lastSeriesTime(const fs::path& csv) {
   return std::strtod(last.c_str(), nullptr);
 }
 
+/// The run of a case analysed before (its result.csv in dir), checked
+/// against this invocation's options: InputError when it ran with another
+/// spacing, duration, stroke gain or body.
+CaseRun previousRun(const Options& o, const Case& c, const CaseScene& cs, const fs::path& dir, const fs::path& csv) {
+  const Row old = readResult(dir);
+  const double gain = strokeGain(cs.d), old_gain = strokeGain(old);
+  if (std::abs(val(old, "l0_m") - cs.d.sim.l0) > 1e-12 || std::abs(val(old, "duration_s") - o.duration) > 1e-9 ||
+      std::abs(old_gain - gain) > 1e-12 * gain || old.at("body") != c.body)
+    throw InputError((dir / "result.csv").string() + ": run with l0 " + old.at("l0_m") + ", duration " +
+                     old.at("duration_s") + ", stroke gain " + num(old_gain) + ", body " + old.at("body") +
+                     "; give --reanalyse the options the sweep ran with (now l0 " + num(cs.d.sim.l0) + ", duration " +
+                     num(o.duration) + ", gain " + num(gain) + ")");
+  if (!fs::exists(csv)) throw InputError(dir.string() + ": no " + csv.filename().string() + " to analyse");
+  const bool failed = old.count("failure") && !old.at("failure").empty();
+  return CaseRun{csv, failed ? lastSeriesTime(csv) : o.duration, val(old, "wall_s"), long(val(old, "steps")),
+                 std::size_t(val(old, "particles")), failed ? old.at("failure") : std::string()};
+}
+
 /// --reanalyse: the analysis of cases already run, from their series, with
 /// this build's analysis (the options must be the sweep's, which the
 /// scene's l0, duration and stroke gain are checked against).
@@ -438,6 +485,7 @@ int reanalyse(const Options& o, const std::vector<int>& cases) {
     const CaseScene cs = caseScene(o, c);
     const Window w = checkedWindow(o, c, cs);
     const fs::path csv = dir / (cs.d.vm["output.stem"].as<std::string>() + "_series.csv");
+    CaseRun run;
     if (!fs::exists(dir / "result.csv")) {
       // A failed run (no result.csv): its log says why; analysed up to
       // before the failure if that leaves enough of the window.
@@ -447,42 +495,53 @@ int reanalyse(const Options& o, const std::vector<int>& cases) {
       while (std::getline(log, line))
         if (line.rfind(tag, 0) == 0) failure = line.substr(tag.size());
       if (failure.empty() || !fs::exists(csv)) continue;
-      const CaseRun run{csv, lastSeriesTime(csv), kNaN, 0, 0, failure};
-      if (!windowBefore(w, run, c.wave.period)) continue;
-      analyseCase(o, c, cs, w, dir, run);
-      ++done;
+      run = CaseRun{csv, lastSeriesTime(csv), kNaN, 0, 0, failure};
+    } else {
+      run = previousRun(o, c, cs, dir, csv);
+    }
+    if (!windowBefore(w, run, c.wave.period)) {
+      // Not analysed, as runCase does not: a result.csv of an earlier
+      // analysis, which this one would not make, is not left to be collected.
+      std::fprintf(stderr, "case %d: %s\n", k, notAnalysed(w, run, c.wave.period).c_str());
+      fs::remove(dir / "result.csv");
       continue;
     }
-    const Row old = readResult(dir);
-    const double gain = strokeGain(cs.d), old_gain = strokeGain(old);
-    if (std::abs(val(old, "l0_m") - cs.d.sim.l0) > 1e-12 || std::abs(val(old, "duration_s") - o.duration) > 1e-9 ||
-        std::abs(old_gain - gain) > 1e-12 * gain || old.at("body") != c.body)
-      throw InputError((dir / "result.csv").string() + ": run with l0 " + old.at("l0_m") + ", duration " +
-                       old.at("duration_s") + ", stroke gain " + num(old_gain) + ", body " + old.at("body") +
-                       "; give --reanalyse the options the sweep ran with (now l0 " + num(cs.d.sim.l0) + ", duration " +
-                       num(o.duration) + ", gain " + num(gain) + ")");
-    if (!fs::exists(csv)) throw InputError(dir.string() + ": no " + csv.filename().string() + " to analyse");
-    const bool failed = old.count("failure") && !old.at("failure").empty();
-    analyseCase(o, c, cs, w, dir,
-                CaseRun{csv, failed ? lastSeriesTime(csv) : o.duration, val(old, "wall_s"), long(val(old, "steps")),
-                        std::size_t(val(old, "particles")), failed ? old.at("failure") : std::string()});
+    analyseCase(o, c, cs, w, dir, run);
     ++done;
   }
-  if (done == 0) throw InputError("--reanalyse: no case_K/result.csv in " + o.out);
+  if (done == 0)
+    throw InputError("--reanalyse: no case to analyse in " + o.out +
+                     " (no case_K/result.csv, nor a failed run with two periods of its window before the failure)");
   return collect(o.out);
 }
 
 int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Window& w_full, const fs::path& dir,
                 const CaseRun& run) {
   const int k = c.index;
-  const Window w = *windowBefore(w_full, run, c.wave.period);
+  const auto cut = windowBefore(w_full, run, c.wave.period);
+  if (!cut) throw std::logic_error("case " + std::to_string(k) + ": " + notAnalysed(w_full, run, c.wave.period));
+  const Window& w = *cut;
   const auto& d = cs.d;
-  bool triple = false;
-  const std::vector<std::string> gauges = gaugeColumns(d, triple);
+  const GaugeColumns gc = gaugeColumns(d);
+  const std::vector<std::string>& gauges = gc.columns;
+  const bool triple = gc.triple;
+  // The breakwater's columns (its motion, below): centre, roll and the
+  // hold's two forces.
+  std::string hold;
+  std::vector<std::string> motion, forces;
+  if (c.body != "none") {
+    hold = d.vm["body.breakwater.hold"].as<std::string>();
+    forces = hold == "moorings" ? std::vector<std::string>{"breakwater_mooring1_T", "breakwater_mooring2_T"}
+                                : std::vector<std::string>{"breakwater_hinge_Fx", "breakwater_hinge_Fy"};
+    motion = {"breakwater_x", "breakwater_y", "breakwater_theta"};
+    motion.insert(motion.end(), forces.begin(), forces.end());
+  }
   // Analysis over the window (stated in the result and the table).
   const double T = c.wave.period, g = std::abs(d.sim.gravity.y());
   const double L = waves::wavelength(T, cs.depth, g), kw = 2.0 * M_PI / L;
-  auto series = readSeries(run.csv, gauges);
+  // One read of the series: the gauges must be there; a missing body
+  // column is a note of the motion's analysis below.
+  auto series = readSeries(run.csv, gauges, motion);
   std::map<std::string, analysis::UniformSeries> u;
   for (const auto& n : gauges) u[n] = uniform(series[n], std::min(o.duration, run.sim_time));
   std::map<std::string, std::string> r;
@@ -516,7 +575,8 @@ int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Wind
   };
   if (w.tb - w.ta < 2.0 * T)
     note("the window [" + num(w.ta, 4) + ", " + num(w.tb, 4) + "] s holds less than two periods: the zero-crossing height needs two up-crossings");
-  std::map<std::string, std::complex<double>> z1;
+  // Each gauge's harmonics, kept for the second harmonic below (fitted once).
+  std::map<std::string, analysis::HarmonicFit> fits;
   double period = kNaN;
   for (const auto& n : kGauges) {
     const auto& s = u["gauge_" + n];
@@ -538,7 +598,7 @@ int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Wind
     try {
       const auto f = analysis::fitHarmonics(s, T, w.ta, w.tb, 3);
       H1 = 2.0 * f.amplitude(1);
-      z1[n] = f.z[0];
+      fits[n] = f;
     } catch (const std::exception& e) {
       note(n + " harmonics: " + e.what());
     }
@@ -555,13 +615,13 @@ int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Wind
   // Wavelength of the incident wave: phase between g4 and g6 without the
   // body (with it, the body stands between them).
   double Lm = kNaN;
-  if (c.body == "none" && z1.count("g4") && z1.count("g6"))
-    Lm = analysis::wavelengthFromPhase(z1["g4"], z1["g6"], key(d, "gauge.g6.x") - key(d, "gauge.g4.x"), L);
+  if (c.body == "none" && fits.count("g4") && fits.count("g6"))
+    Lm = analysis::wavelengthFromPhase(fits["g4"].z[0], fits["g6"].z[0], key(d, "gauge.g6.x") - key(d, "gauge.g4.x"), L);
   put("measured_wavelength_m", exact(Lm));
   // The length a wave of the measured height has by Stokes' third order
   // (amplitude dispersion): Table 1's lengths are linear theory's.
   double L3 = kNaN;
-  if (c.body == "none" && z1.count("g5")) L3 = waves::stokesThirdOrderWavelength(2.0 * std::abs(z1["g5"]), T, cs.depth, g);
+  if (c.body == "none" && fits.count("g5")) L3 = waves::stokesThirdOrderWavelength(2.0 * std::abs(fits["g5"].z[0]), T, cs.depth, g);
   put("stokes3_wavelength_m", exact(L3));
   double kr = kNaN;
   if (!run.failure.empty())
@@ -590,17 +650,20 @@ int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Wind
   // issue's test of the first-order paddle is the free part against the
   // first harmonic (Madsen's correction is advised above 10 %).
   double b2 = kNaN, f2 = kNaN, s2 = kNaN, r2 = kNaN;
-  if (c.body == "none" && z1.count("g5")) {
+  if (c.body == "none" && fits.count("g5")) {
     try {
       std::vector<double> xs;
       std::vector<std::complex<double>> zs;
       for (const auto& n : gauges) {
-        xs.push_back(key(d, "gauge." + n.substr(6) + ".x"));
-        zs.push_back(analysis::fitHarmonics(u[n], T, w.ta, w.tb, 3).z[1]);
+        const std::string name = n.substr(6);  // gauge_g4 -> g4
+        xs.push_back(key(d, "gauge." + name + ".x"));
+        // g4, g5 and g6 are fitted above; the triple's r1 and r2 here.
+        const auto it = fits.find(name);
+        zs.push_back(it != fits.end() ? it->second.z[1] : analysis::fitHarmonics(u[n], T, w.ta, w.tb, 3).z[1]);
       }
       const double k2 = 2.0 * M_PI / waves::wavelength(0.5 * T, cs.depth, g);
       const auto bf = analysis::separateBoundFree(xs, zs, 2.0 * kw, k2);
-      const double a1 = std::abs(z1["g5"]);
+      const double a1 = std::abs(fits["g5"].z[0]);
       b2 = std::abs(bf.bound);
       f2 = std::abs(bf.free);
       s2 = waves::stokesSecondHarmonicAmplitude(2.0 * a1, T, cs.depth, g);
@@ -620,17 +683,14 @@ int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Wind
   // from the first harmonics of x and y (ratio 0: along a line or the
   // hinge's short arc; 1: a circle).
   if (c.body != "none") {
-    const std::string hold = d.vm["body.breakwater.hold"].as<std::string>();
-    std::vector<std::string> want = {"breakwater_x", "breakwater_y", "breakwater_theta"};
-    const std::vector<std::string> forces =
-        hold == "moorings" ? std::vector<std::string>{"breakwater_mooring1_T", "breakwater_mooring2_T"}
-                           : std::vector<std::string>{"breakwater_hinge_Fx", "breakwater_hinge_Fy"};
-    want.insert(want.end(), forces.begin(), forces.end());
     put("hold", hold);
     try {
-      auto m = readSeries(run.csv, want);
       std::map<std::string, analysis::UniformSeries> mu;
-      for (const auto& n : want) mu[n] = uniform(m[n], std::min(o.duration, run.sim_time), false);
+      for (const auto& n : motion) {
+        const auto it = series.find(n);
+        if (it == series.end()) throw std::runtime_error(run.csv.string() + ": no column " + n);
+        mu[n] = uniform(it->second, std::min(o.duration, run.sim_time), false);
+      }
       const auto fx = analysis::fitHarmonics(mu["breakwater_x"], T, w.ta, w.tb, 3);
       const auto fy = analysis::fitHarmonics(mu["breakwater_y"], T, w.ta, w.tb, 3);
       const auto ft = analysis::fitHarmonics(mu["breakwater_theta"], T, w.ta, w.tb, 3);
@@ -645,7 +705,7 @@ int analyseCase(const Options& o, const Case& c, const CaseScene& cs, const Wind
       put("orbit_angle_deg", exact(orbit.angle * 180.0 / M_PI));
       // The hold's load: the largest hinge force or line tension, and for
       // lines the fraction of the window with a slack line (tension 0).
-      const auto range = analysis::windowSamples(mu[want[0]], w.ta, w.tb);
+      const auto range = analysis::windowSamples(mu[motion[0]], w.ta, w.tb);
       double fmax = 0.0;
       std::size_t slack = 0;
       for (std::size_t i = range.first; i < range.last; ++i) {

@@ -11,8 +11,8 @@
 # and thread count give the same run); bad input (an unknown case, a missing
 # folder for --collect, a case folder without results, a calibration at
 # another spacing) exits 2 naming it. The body row's motion columns, and
-# the paddle's calibration by --calibrate-from, --reanalyse and
-# --convergence (below).
+# the paddle's calibration by --calibrate-from, --reanalyse, the analysis
+# of a failed run and --convergence (below).
 # The sweep is coarse so that it runs in seconds: l0 = 0.08 m (the tank and
 # paddle heights set to whole multiples of it; the depths are laid on the
 # lattice by the sweep: 0.80 m), dt <= 0.01 s, 12.5 s of the 12 m flume, the
@@ -30,8 +30,9 @@ fi
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$work"
 mkdir -p "$work" || fail "cannot make $work"
-opts=(--l0 0.08 --duration 12.5 --threads 1 --set tank.main.height=1.44 --set wavemaker.paddle.height=1.28
-      --set time.dt=0.01 --set output.snapshot_interval=0)
+coarse=(--l0 0.08 --threads 1 --set tank.main.height=1.44 --set wavemaker.paddle.height=1.28
+        --set time.dt=0.01 --set output.snapshot_interval=0)
+opts=("${coarse[@]}" --duration 12.5)
 cases="0,1"
 
 # The list: 18 cases, index first.
@@ -102,6 +103,64 @@ diff <(nowall "$table") <(nowall "$work/jobs/flume_sweep.csv") > "$work/diff.txt
 cp "$table" "$work/table_before.csv"
 "$sweep" --reanalyse --cases "$cases" --out "$work/split" "${opts[@]}" > "$work/re.log" 2>&1 || { cat "$work/re.log"; fail "--reanalyse failed"; }
 diff "$work/table_before.csv" "$table" > "$work/diff_re.txt" || { cat "$work/diff_re.txt"; fail "--reanalyse changed the table"; }
+
+# A failed run (windowBefore, analysis::windowEndBefore): analysed up to
+# one period before the failure when that leaves two periods of the
+# window, and saying so in the result's failure and notes columns; else
+# not analysed, saying why. The failures are made from a complete 14 s run
+# of case 0 (window [8.72, 14] s, T = 1.285 s): its series cut at t_stop,
+# marked failed in its result.csv (--reanalyse takes the series' last time
+# for the failure's) or, for a run that was not analysed, in its log.txt.
+# t_stop = ta + 3 T + 0.01 s leaves 2 T + 0.01 s of the window before
+# t_stop - T (analysed over [ta, t_stop - T]); ta + 3 T - 0.01 s leaves
+# 2 T - 0.01 s (not analysed).
+long_opts=("${coarse[@]}" --duration 14)
+"$sweep" --case 0 --out "$work/long" "${long_opts[@]}" > "$work/long.log" 2>&1 || { cat "$work/long.log"; fail "the 14 s run of case 0 failed"; }
+col() { awk -F, -v k="$2" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == k) c = i; next } NR == 2 { print $c }' "$1"; }
+ta=$(col "$work/long/case_0/result.csv" window_start_s)
+T=$(col "$work/long/case_0/result.csv" period_s)
+tb=$(col "$work/long/case_0/result.csv" window_end_s)
+awk -v a="$ta" -v b="$tb" -v T="$T" 'BEGIN { exit !(b - a > 3 * T + 0.05) }' || fail "the 14 s run's window [$ta, $tb] s is not over three periods of $T s"
+# failed_case FOLDER T_LIMIT result|log: case 0 of the 14 s run, its series
+# up to T_LIMIT, marked failed in result.csv or (result.csv removed) log.txt.
+failed_case() {
+  local dst="$1/case_0"
+  mkdir -p "$dst"
+  awk -F, -v l="$2" 'NR == 1 || $1 + 0 <= l' "$work/long/case_0/flume_series.csv" > "$dst/flume_series.csv"
+  if [ "$3" = result ]; then
+    awk -F, 'BEGIN { OFS = "," } NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "failure") c = i }
+      NR == 2 { $c = "made up: the series stops here" } { print }' "$work/long/case_0/result.csv" > "$dst/result.csv"
+  else
+    grep -v "^case 0: done" "$work/long.log" > "$dst/log.txt"
+    echo "case 0: the run failed: made up: the series stops here" >> "$dst/log.txt"
+  fi
+}
+for how in result log; do
+  f="$work/failed_ok_$how"
+  failed_case "$f" "$(awk -v a="$ta" -v T="$T" 'BEGIN { printf "%.6f", a + 3 * T + 0.01 }')" $how
+  stop=$(tail -n 1 "$f/case_0/flume_series.csv" | cut -d, -f1)
+  "$sweep" --reanalyse --cases 0 --out "$f" "${long_opts[@]}" > "$f.log" 2>&1 || { cat "$f.log"; fail "--reanalyse of a failed run ($how) failed"; }
+  r="$f/case_0/result.csv"
+  [ -f "$r" ] || fail "a failed run ($how) with two periods before the failure was not analysed"
+  echo "failed run ($how): stops at $stop s: window $(col "$r" window_start_s) - $(col "$r" window_end_s) s; failure '$(col "$r" failure)'; notes '$(col "$r" notes)'"
+  awk -v s="$stop" -v T="$T" -v a="$ta" -v a2="$(col "$r" window_start_s)" -v e="$(col "$r" window_end_s)" \
+    'function abs(x) { return x < 0 ? -x : x } BEGIN { exit !(abs(e - (s - T)) < 1e-9 && abs(a2 - a) < 1e-12) }' ||
+    fail "failed run ($how): window $(col "$r" window_start_s) - $(col "$r" window_end_s) s, not $ta - (the stop $stop s - T $T s)"
+  [ "$(col "$r" failure)" = "made up: the series stops here" ] || fail "failed run ($how): failure column '$(col "$r" failure)'"
+  col "$r" notes | grep -q "the run failed at t = .* s; analysed over \[.*\] s; up to one period before" ||
+    fail "failed run ($how): the notes do not say it was analysed up to before the failure: '$(col "$r" notes)'"
+  awk -v h="$(col "$r" H_g5_m)" 'BEGIN { exit !(h + 0 > 0) }' || fail "failed run ($how): no height at 5 m"
+  f="$work/failed_short_$how"
+  failed_case "$f" "$(awk -v a="$ta" -v T="$T" 'BEGIN { printf "%.6f", a + 3 * T - 0.01 }')" $how
+  stop=$(tail -n 1 "$f/case_0/flume_series.csv" | cut -d, -f1)
+  "$sweep" --reanalyse --cases 0 --out "$f" "${long_opts[@]}" > "$f.log" 2>&1
+  rc=$?
+  [ $rc = 2 ] || { cat "$f.log"; fail "--reanalyse of only a failed run ($how) without two periods before the failure: exit $rc, not 2"; }
+  [ ! -e "$f/case_0/result.csv" ] || fail "a failed run ($how) without two periods before the failure has a result.csv"
+  grep -q "^case 0: not analysed: the run failed at t = .* s; the window \[.*\] s up to one period before that .* holds less than two periods" "$f.log" ||
+    { cat "$f.log"; fail "failed run ($how) stopping at $stop s: not said why it is not analysed"; }
+  grep "^case 0: not analysed" "$f.log"
+done
 
 # The breakwater's motion: the body row has a finite roll amplitude, orbit
 # ratio in [0, 1] and hinge force (it is held, so the hinge carries its
