@@ -22,12 +22,13 @@ with python/mps2d). Exit 2 with a message naming the file when the table or
 a case folder is missing or malformed.
 """
 import argparse
-import csv
 import math
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "python"))
+sys.path.insert(0, HERE)  # csv_table.py, beside this script
 
 import matplotlib  # noqa: E402
 
@@ -35,6 +36,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import csv_table  # noqa: E402
 import mps2d  # noqa: E402
 
 NEEDED = ["case", "tide", "period_s", "prototype_period_s", "body", "window_start_s", "window_end_s"]
@@ -47,15 +49,11 @@ def fail(msg):
 
 
 def read_table(out):
-    path = os.path.join(out, "flume_sweep.csv")
     try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        fail(f"{path}: {e.strerror} (run flume_sweep --collect {out} first)")
-    if not rows or any(k not in rows[0] for k in NEEDED):
-        fail(f"{path}: not a flume_sweep table (needs columns {', '.join(NEEDED)})")
-    return rows
+        return csv_table.read_table(os.path.join(out, "flume_sweep.csv"), NEEDED, "flume_sweep",
+                                    f"run flume_sweep --collect {out} first")
+    except csv_table.TableError as e:
+        fail(str(e))
 
 
 def case_dir(out, row):

@@ -12,15 +12,18 @@ the time it fired (s). Runs under Debian's /usr/bin/python3 with
 matplotlib. Exit 2 with a message naming the file when the table is
 missing or malformed.
 """
-import csv
 import os
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # csv_table.py, beside this script
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
+
+import csv_table  # noqa: E402
 
 NEEDED = ["model", "integrator", "density_ratio", "amplitude_m", "period_s", "step", "courant", "dt_s", "outcome",
           "check", "end_s", "l0_m", "end_time_s"]
@@ -38,12 +41,9 @@ def die(msg):
 
 def read(path):
     try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        die(f"{path}: {e.strerror} (run stability_map --collect first)")
-    if not rows or any(k not in rows[0] for k in NEEDED):
-        die(f"{path}: not a stability_map table (needs columns {', '.join(NEEDED)})")
+        rows = csv_table.read_table(path, NEEDED, "stability_map", "run stability_map --collect first")
+    except csv_table.TableError as e:
+        die(str(e))
     for i, r in enumerate(rows):
         if r["outcome"] not in COLOURS:
             die(f"{path}: row {i + 2}: unknown outcome '{r['outcome']}'")
