@@ -63,7 +63,9 @@ std::vector<Scheme> builtinSchemes() {
           {"clip_dummies", "wet dummies' extrapolated pressure clipped at zero in the gradient (eq 4)",
            {"solver.clip_negative_dummy_pressure=true"}},
           {"elastic_collisions", "collisions with restitution 1 (no dissipation by the collision model)",
-           {"solver.collision_restitution=1.0"}}};
+           {"solver.collision_restitution=1.0"}},
+          {"band_force", "the equation-of-motion hull force from the fluid's pressure over a 3 l0 band at each face",
+           {"body.barge.hull_pressure=band"}}};
 }
 
 /// NAME (built-in) or NAME:key=value,key=value.
@@ -116,8 +118,13 @@ RunSummary run(const SceneDescription& d, const fs::path& dir, const std::string
   return s;
 }
 
-std::vector<std::string> withCommon(const Scheme& sc, const Options& o, std::vector<std::string> extra) {
-  std::vector<std::string> v = sc.sets;
+// A scheme's body.barge.* overrides (e.g. body.barge.hull_pressure) apply to
+// the cases with the barge (held, tank) only; the others have no body.
+std::vector<std::string> withCommon(const Scheme& sc, const Options& o, std::vector<std::string> extra,
+                                    bool barge = false) {
+  std::vector<std::string> v;
+  for (const auto& kv : sc.sets)
+    if (barge || kv.rfind("body.", 0) != 0) v.push_back(kv);
   v.push_back("output.snapshot_interval=0");
   if (o.l0 > 0) v.push_back("domain.l0=" + std::to_string(o.l0));
   v.insert(v.end(), extra.begin(), extra.end());
@@ -161,7 +168,8 @@ std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   const auto d = parseScene(text, "still_water.ini + barge_equation_of_motion.ini",
                             withCommon(sc, o,
                                        {"body.barge.lock_x=true", "body.barge.lock_y=true", "body.barge.lock_rotation=true",
-                                        "time.end_time=3"}));
+                                        "time.end_time=3"},
+                                       true));
   const double weight = 500.0 * 0.3 * 0.1 * kG;  // rho_b W H g [N/m]
   analysis::Series fy;
   long column = -1;
@@ -221,7 +229,7 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
   std::string fail;
   for (const std::string model : {"passive_solid", "equation_of_motion"}) {
     const auto d = readScene(source("data/oscillating_tank.ini"),
-                             withCommon(sc, o, {"body.barge.model=" + model, "time.end_time=" + std::to_string(o.tank_duration)}));
+                             withCommon(sc, o, {"body.barge.model=" + model, "time.end_time=" + std::to_string(o.tank_duration)}, true));
     auto& y = roll[model];
     sum[model] = run(d, fs::path(o.out) / sc.name / ("tank_" + model), sc.name + " tank " + model,
                      [&](const Simulation& sim, const StepReport& st) {

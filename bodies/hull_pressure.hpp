@@ -24,6 +24,14 @@
 //              hull's acceleration, whose term is rho a l0/2, under 1 % of
 //              the head for the motions here), on wet particles (P > 0),
 //              and never below zero. In a hydrostatic field this is exact.
+//  - Band:     P at the face centre from the fluid particles within 3 l0 of
+//              it: the linear moving-least-squares estimate of the pressure
+//              probes (core/wave_gauges.hpp), never below zero. It uses the
+//              fluid's pressures over a band about three particles deep
+//              instead of one hull particle's (issue 10: the single
+//              particle's pressure carries the particle-to-particle noise
+//              of the solve), is exact for any linear pressure field, and
+//              reads 0 on a face out of the water.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -34,8 +42,8 @@
 
 namespace mps2d::bodies {
 
-enum class HullPressure { Particle, Face };
-/// "particle", "face"; throws std::invalid_argument for other names.
+enum class HullPressure { Particle, Face, Band };
+/// "particle", "face", "band"; throws std::invalid_argument for other names.
 HullPressure hullPressureFromName(const std::string& name);
 std::vector<std::string> hullPressureNames();
 

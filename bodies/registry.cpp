@@ -32,8 +32,9 @@ std::unique_ptr<FloatingBody> buildPassive(const std::string& name, const std::s
 
 void declareEquationOfMotion(po::options_description& d, const std::string& prefix) {
   addOption<std::string>(d, prefix, "hull_pressure", "face", "",
-                         "where eqs 16-17 take the pressure: particle (as written, l0/2 inside the hull) or face "
-                         "(carried to the hull face by dP/dn = rho g.n)");
+                         "where eqs 16-17 take the pressure: particle (as written, l0/2 inside the hull), face "
+                         "(carried to the hull face by dP/dn = rho g.n) or band (at the face, the linear "
+                         "least-squares fit of the fluid's pressures within 3 l0)");
   addOption<double>(d, prefix, "acceleration_filter", RigidBody::kAccelerationFilter, "s",
                     "time constant of the first-order low-pass on the rigid acceleration fed to the dummies' "
                     "wall condition dP/dn = rho (g - a).n (0: unfiltered)");

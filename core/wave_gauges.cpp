@@ -78,17 +78,22 @@ double freeSurfaceLevel(const Particles& p, const SurfaceKernel& k, double x) {
 
 WaveGauge::WaveGauge(std::string name, double x, SurfaceKernel k) : name_(std::move(name)), x_(x), k_(k) {}
 
-double probePressure(const Particles& p, const SurfaceKernel& k, const Vec2& r, const ProbeSettings& s) {
+namespace {
+// The probe of the header over the fluid particles `each` visits (in
+// increasing index, so the sums and the answer do not depend on how the
+// candidates were picked).
+template <class Visit>
+double probeOver(const Particles& p, const SurfaceKernel& k, const Vec2& r, const ProbeSettings& s, Visit each) {
   const double reach = k.support();
   double sw = 0.0, swp = 0.0;
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  for (std::size_t j = 0; j < p.size(); ++j) {
-    if (p.kind[j] != Kind::Fluid) continue;
+  each([&](std::size_t j) {
+    if (p.kind[j] != Kind::Fluid) return;
     const Vec2 d = p.pos[j] - r;
-    if (std::abs(d.x()) >= reach || std::abs(d.y()) >= reach) continue;
+    if (std::abs(d.x()) >= reach || std::abs(d.y()) >= reach) return;
     const double w = k.weight(d.norm());
-    if (w <= 0.0) continue;
+    if (w <= 0.0) return;
     sw += w;
     swp += w * p.pressure[j];
     if (s.order >= 1) {
@@ -96,7 +101,7 @@ double probePressure(const Particles& p, const SurfaceKernel& k, const Vec2& r, 
       A += w * phi * phi.transpose();
       b += w * p.pressure[j] * phi;
     }
-  }
+  });
   if (sw / k.lattice_sum < s.dry_fraction) return 0.0;
   if (s.order >= 1) {
     // Reciprocal condition estimate from the symmetric eigenvalues; below
@@ -106,6 +111,20 @@ double probePressure(const Particles& p, const SurfaceKernel& k, const Vec2& r, 
     if (ev(0) > 1e-6 * ev(2)) return A.ldlt().solve(b)(0);
   }
   return swp / sw;
+}
+}  // namespace
+
+double probePressure(const Particles& p, const SurfaceKernel& k, const Vec2& r, const ProbeSettings& s) {
+  return probeOver(p, k, r, s, [&](auto&& f) {
+    for (std::size_t j = 0; j < p.size(); ++j) f(j);
+  });
+}
+
+double probePressure(const Particles& p, const std::vector<std::size_t>& candidates, const SurfaceKernel& k,
+                     const Vec2& r, const ProbeSettings& s) {
+  return probeOver(p, k, r, s, [&](auto&& f) {
+    for (std::size_t j : candidates) f(j);
+  });
 }
 
 PressureProbe::PressureProbe(std::string name, Vec2 r, SurfaceKernel k, ProbeSettings s)

@@ -100,6 +100,11 @@ struct ProbeSettings {
 
 /// Pressure [Pa] at r by the probe method above.
 double probePressure(const Particles& p, const SurfaceKernel& k, const Vec2& r, const ProbeSettings& s);
+/// The same over `candidates` only (increasing indices, a superset of the
+/// fluid particles within the support of r): for many probes near one
+/// place, such as the faces of a hull.
+double probePressure(const Particles& p, const std::vector<std::size_t>& candidates, const SurfaceKernel& k,
+                     const Vec2& r, const ProbeSettings& s);
 
 class PressureProbe {
  public:

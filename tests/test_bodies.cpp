@@ -482,6 +482,19 @@ TEST(Registry, HullDummiesStandBehindTheirNearestRingParticle) {
 // ------------------------------------------- hull pressure integral, eqs 16-17
 
 /// P = rho g (h - y) below the level h, 0 above, on every body particle.
+/// Still water to level h in the 0.7 m tank around a W x H body centred at c
+/// and heeled by `deg`: free fluid particles on the l0 lattice below h,
+/// outside the body's rectangle (what hull_pressure = band reads).
+void addWater(mps2d::Particles& p, double h, const Vec2& c, double deg, double W = 0.3, double H = 0.1) {
+  for (int i = 0; i < 70; ++i)
+    for (int j = 0; (j + 0.5) * kL0 < h; ++j) {
+      const Vec2 x((i + 0.5) * kL0, (j + 0.5) * kL0);
+      const Vec2 u = mb::rotate(x - c, -mb::degToRad(deg));
+      if (std::abs(u.x()) < 0.5 * W && std::abs(u.y()) < 0.5 * H) continue;
+      p.add(mps2d::Kind::Fluid, mps2d::Role::Fluid, x, Vec2::Zero(), kRho, -1);
+    }
+}
+
 void hydrostatic(mps2d::Particles& p, double h) {
   for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] = kRho * kG * std::max(0.0, h - p.pos[i].y());
 }
@@ -493,19 +506,26 @@ void hydrostatic(mps2d::Particles& p, double h) {
 //    rho g W (d - l0/2): short of the continuous buoyancy rho g W d by
 //    rho g W l0/2 (10 % at d = 0.05 m, l0 = 0.01 m), the bound checked;
 //  - hull_pressure = face carries P to the face by dP/dn = rho g.n and gives
-//    rho g W d to round-off.
+//    rho g W d to round-off;
+//  - hull_pressure = band fits a linear field to the fluid's pressures within
+//    3 l0 of each face centre: exact for the hydrostatic field wherever that
+//    support is under water, as it is along the bottom face, so it also gives
+//    rho g W d to round-off (1e-9).
 // The side faces cancel; the moment of an upright body is zero.
 TEST(EquationOfMotion, HydrostaticForceOnUprightBody) {
   const Vec2 g(0, -kG);
-  for (const std::string where : {"particle", "face"}) {
+  for (const std::string where : {"particle", "face", "band"}) {
     auto b = build(barge("equation_of_motion", "hull_pressure = " + where + "\n"));
     const auto& eom = dynamic_cast<const mb::EquationOfMotionBody&>(*b->body);
     for (const double h : {0.30, 0.3037, 0.33}) {
+      auto water = b->p;
+      addWater(water, h, Vec2(0.35, 0.30), 0.0);
+      hydrostatic(water, h);
       hydrostatic(b->p, h);
-      const auto load = eom.hullLoad(b->p, g);
+      const auto load = eom.hullLoad(where == "band" ? water : b->p, g);
       const double d = h - 0.25, W = 0.3;
       const double continuous = kRho * kG * W * d;
-      const double expected = where == "face" ? continuous : kRho * kG * W * (d - 0.5 * kL0);
+      const double expected = where != "particle" ? continuous : kRho * kG * W * (d - 0.5 * kL0);
       report(where + ": hull Fy / continuous buoyancy at draft " + std::to_string(d), load.force.y() / continuous);
       EXPECT_NEAR(load.force.y(), expected, 1e-9 * continuous);
       EXPECT_LE(std::abs(load.force.y() - continuous), kRho * kG * W * 0.5 * kL0 * (1 + 1e-9));
@@ -546,14 +566,18 @@ std::pair<double, Vec2> submerged(const std::vector<Vec2>& poly, double h) {
 //    l0/(2 d) = 10 % (+ 1 %) on the force;
 //  - face: exact on the straight faces; what is left is the waterline, where
 //    a face is wet over part of its l0 and the pressure steps from 0 at a
-//    dry particle to rho g (depth) at a wet one: bound 3 % on both.
+//    dry particle to rho g (depth) at a wet one: bound 3 % on both;
+//  - band: exact where a face's 3 l0 support is under water; near the
+//    waterline the fit sees the kink of max(0, rho g (h - y)) and reads up
+//    to about rho g l0 off over the few faces there: bound 3 % as for face.
 TEST(EquationOfMotion, HydrostaticMomentRightsHeeledBody) {
   const Vec2 g(0, -kG);
-  for (const std::string where : {"particle", "face"})
+  for (const std::string where : {"particle", "face", "band"})
     for (const double deg : {10.0, -10.0, 4.0}) {
       auto b = build(barge("equation_of_motion", "angle = " + std::to_string(deg) + "\nhull_pressure = " + where + "\n"));
       const auto& eom = dynamic_cast<const mb::EquationOfMotionBody&>(*b->body);
       const double h = 0.30;
+      addWater(b->p, h, Vec2(0.35, 0.30), deg);
       hydrostatic(b->p, h);
       const auto load = eom.hullLoad(b->p, g);
       const Vec2 c(0.35, 0.30);
@@ -566,9 +590,9 @@ TEST(EquationOfMotion, HydrostaticMomentRightsHeeledBody) {
       report(tag + "hull moment / continuous", load.moment / M);
       report(tag + "hull Fy / rho g A_sub", load.force.y() / F);
       EXPECT_LT(load.moment * deg, 0.0) << "the moment must oppose the heel";
-      const double tol = where == "face" ? 0.03 : 0.10;
+      const double tol = where != "particle" ? 0.03 : 0.10;
       EXPECT_NEAR(load.moment, M, tol * std::abs(M));
-      EXPECT_NEAR(load.force.y(), F, (where == "face" ? 0.03 : 0.11) * F);
+      EXPECT_NEAR(load.force.y(), F, (where != "particle" ? 0.03 : 0.11) * F);
     }
 }
 
