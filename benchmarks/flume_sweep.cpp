@@ -44,6 +44,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
@@ -77,6 +79,12 @@ using namespace mps2d;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The one piece of process state, as in app/main.cpp: a signal handler can
+// reach nothing else. SIGINT or SIGTERM (Ctrl-C, a cluster's time limit)
+// stops a case's run at the end of its step, with a checkpoint.
+std::atomic<bool> g_stop{false};
+extern "C" void onStopSignal(int) { g_stop.store(true); }
 
 // Seed Table 1 (model scale, Froude 1:10 of the prototype periods).
 struct Wave {
@@ -113,6 +121,7 @@ struct Options {
   int threads = 0;
   std::string calibrate_from;  // a sweep whose no-body cases set each wave's stroke gain
   double depth_lattice = 0.0;  // lay the depths on this spacing's lattice (0: the run's own l0)
+  bool resume = false;         // --case K --resume: continue the case's run from its checkpoint
 };
 
 std::string num(double x, int digits = 12) {
@@ -427,8 +436,16 @@ int runCase(const Options& o, int k) {
   fs::create_directories(dir);
   fs::remove(dir / "result.csv");
   RunControl ctl;
-  ctl.command_line = "flume_sweep --case " + std::to_string(k);
+  ctl.command_line = "flume_sweep --case " + std::to_string(k) + (o.resume ? " --resume" : "");
   ctl.overrides = cs.overrides;
+  // A stopped case (a cluster job's time limit, Ctrl-C) continues from the
+  // checkpoint its run left (README, "Checkpoints"); the checkpoint holds the
+  // scene and overrides, which must be this case's. The wall time and steps
+  // count every part of the run.
+  ctl.resume = o.resume;
+  ctl.stop = &g_stop;
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
   std::fprintf(stderr, "case %d: %s tide (depth %g m), T = %g s (prototype %g s), body %s, l0 = %g m, %g s\n", k,
                c.wave.tide, cs.depth, c.wave.period, c.wave.prototype, c.body.c_str(), d.sim.l0, o.duration);
   std::string shown;
@@ -436,6 +453,12 @@ int runCase(const Options& o, int k) {
   std::fprintf(stderr, "case %d: %s%s\n", k, (c.body == "none" ? o.scene_none : o.scene_body).c_str(), shown.c_str());
   const RunSummary sum = runScene(d, dir, ctl);
   const CaseRun run{sum.csv, sum.sim_time, sum.wall_seconds, sum.steps, sum.particles, sum.failure};
+  if (!sum.completed && g_stop.load()) {
+    // Stopped, not failed: nothing to analyse yet.
+    std::fprintf(stderr, "case %d: stopped: %s\ncase %d: continue with flume_sweep --case %d --resume and the same options\n",
+                 k, sum.failure.c_str(), k, k);
+    return 1;
+  }
   if (!sum.completed) {
     std::fprintf(stderr, "case %d: the run failed: %s\n", k, sum.failure.c_str());
     if (!windowBefore(w, run, c.wave.period)) {
@@ -488,14 +511,26 @@ int reanalyse(const Options& o, const std::vector<int>& cases) {
     CaseRun run;
     if (!fs::exists(dir / "result.csv")) {
       // A failed run (no result.csv): its log says why; analysed up to
-      // before the failure if that leaves enough of the window.
+      // before the failure if that leaves enough of the window. A series
+      // that reaches the duration without a result.csv is a run completed
+      // outside the sweep (continued with mps2d run --resume after the
+      // sweep was stopped): analysed whole, its wall time unknown.
       std::ifstream log(dir / "log.txt");
       std::string line, failure;
       const std::string tag = "case " + std::to_string(k) + ": the run failed: ";
       while (std::getline(log, line))
         if (line.rfind(tag, 0) == 0) failure = line.substr(tag.size());
-      if (failure.empty() || !fs::exists(csv)) continue;
-      run = CaseRun{csv, lastSeriesTime(csv), kNaN, 0, 0, failure};
+      if (!fs::exists(csv)) continue;
+      const double last = lastSeriesTime(csv);
+      if (failure.empty() && last >= o.duration - 1e-9) {
+        std::fprintf(stderr, "case %d: no result.csv, but its series reaches %g s: analysed as a completed run\n", k,
+                     last);
+        run = CaseRun{csv, o.duration, kNaN, 0, 0, ""};
+      } else if (!failure.empty()) {
+        run = CaseRun{csv, last, kNaN, 0, 0, failure};
+      } else {
+        continue;
+      }
     } else {
       run = previousRun(o, c, cs, dir, csv);
     }
@@ -1080,6 +1115,7 @@ int main(int argc, char** argv) {
       "collect", po::value(&collect_dir), "merge the per-case results in this folder")(
       "reanalyse", "analyse the cases already run in --out again (from their series, with this build), then collect; "
                    "give the options the sweep ran with")(
+      "resume", "with --case: continue the case's stopped run from its checkpoint in OUT/case_K, then analyse it")(
       "convergence", po::value(&convergence_dirs),
       "A,B,C: three sweep folders at spacings in a constant ratio; observed order and GCI of the transmissivity and "
       "the motion amplitudes of every body case in all three, into OUT/convergence.{csv,md}")(
@@ -1112,6 +1148,11 @@ int main(int argc, char** argv) {
                     int(vm.count("show")) + int(vm.count("convergence")) + int(vm.count("reanalyse"));
   if (modes != 1) {
     std::cerr << "flume_sweep: <command line>: give exactly one of --list, --case, --jobs, --collect, --show, --convergence, --reanalyse\n" << desc;
+    return 2;
+  }
+  o.resume = vm.count("resume") > 0;
+  if (o.resume && !vm.count("case")) {
+    std::cerr << "flume_sweep: <command line>: --resume goes with --case K\n";
     return 2;
   }
   if (o.threads < 0 || o.threads > 1024) {

@@ -11,8 +11,9 @@
 # and thread count give the same run); bad input (an unknown case, a missing
 # folder for --collect, a case folder without results, a calibration at
 # another spacing) exits 2 naming it. The body row's motion columns, and
-# the paddle's calibration by --calibrate-from, --reanalyse, the analysis
-# of a failed run and --convergence (below).
+# the paddle's calibration by --calibrate-from, --reanalyse (also of a
+# case completed outside the sweep), --case K --resume after a SIGINT, the
+# analysis of a failed run and --convergence (below).
 # The sweep is coarse so that it runs in seconds: l0 = 0.08 m (the tank and
 # paddle heights set to whole multiples of it; the depths are laid on the
 # lattice by the sweep: 0.80 m), dt <= 0.01 s, 12.5 s of the 12 m flume, the
@@ -103,6 +104,45 @@ diff <(nowall "$table") <(nowall "$work/jobs/flume_sweep.csv") > "$work/diff.txt
 cp "$table" "$work/table_before.csv"
 "$sweep" --reanalyse --cases "$cases" --out "$work/split" "${opts[@]}" > "$work/re.log" 2>&1 || { cat "$work/re.log"; fail "--reanalyse failed"; }
 diff "$work/table_before.csv" "$table" > "$work/diff_re.txt" || { cat "$work/diff_re.txt"; fail "--reanalyse changed the table"; }
+
+# A case completed outside the sweep (its result.csv gone: the sweep was
+# stopped and the run finished with mps2d run --resume): --reanalyse
+# analyses its whole series and gives the same row, but for what only the
+# sweep's own run knows (wall time, steps, particles).
+without() {  # CSV with the named columns blanked
+  awk -F, -v cols="$2" 'NR == 1 { n = split(cols, c, " "); for (i = 1; i <= NF; ++i) for (k = 1; k <= n; ++k) if ($i == c[k]) drop[i] = 1 }
+    { for (i in drop) $i = ""; print }' OFS=, "$1"
+}
+rm -rf "$work/outside" && cp -r "$work/split" "$work/outside" && rm "$work/outside/case_1/result.csv"
+"$sweep" --reanalyse --cases "$cases" --out "$work/outside" "${opts[@]}" > "$work/outside.log" 2>&1 ||
+  { cat "$work/outside.log"; fail "--reanalyse of a case without result.csv but a complete series failed"; }
+grep -q "case 1: no result.csv, but its series reaches 12.5 s" "$work/outside.log" || { cat "$work/outside.log"; fail "--reanalyse did not say case 1 was analysed as a completed run"; }
+diff <(without "$table" "wall_s steps particles") <(without "$work/outside/flume_sweep.csv" "wall_s steps particles") > "$work/diff_out.txt" ||
+  { cat "$work/diff_out.txt"; fail "a case completed outside the sweep is analysed differently"; }
+
+# --case K --resume: case 0 stopped by SIGTERM part-way (a cluster's time
+# limit; the run writes its checkpoint on the signal) and continued gives the
+# row of the run that was never stopped, number for number (same build, one
+# thread), the wall time aside. (SIGTERM, not SIGINT: a background job of a
+# script ignores SIGINT.)
+rm -rf "$work/resume"
+ckpt=(--set output.checkpoint_interval=4)  # a checkpoint at t = 4 s: the sign that the run is part-way
+"$sweep" --case 0 --out "$work/resume" "${opts[@]}" "${ckpt[@]}" > "$work/resume_a.log" 2>&1 &
+pid=$!
+for _ in $(seq 1200); do  # until the checkpoint appears (at most 120 s)
+  [ -f "$work/resume/case_0/flume.checkpoint" ] && break
+  sleep 0.1
+done
+kill -TERM $pid; wait $pid
+rc=$?
+[ $rc != 0 ] || fail "case 0 was not stopped by SIGTERM (it had finished: the test needs it part-way)"
+[ -f "$work/resume/case_0/flume.checkpoint" ] || { cat "$work/resume_a.log"; fail "the stopped case left no checkpoint"; }
+grep -q "case 0: continue with flume_sweep --case 0 --resume" "$work/resume_a.log" || { cat "$work/resume_a.log"; fail "the stopped case does not say how to continue"; }
+[ ! -e "$work/resume/case_0/result.csv" ] || fail "the stopped case was analysed"
+"$sweep" --case 0 --resume --out "$work/resume" "${opts[@]}" "${ckpt[@]}" > "$work/resume_b.log" 2>&1 ||
+  { cat "$work/resume_a.log" "$work/resume_b.log"; fail "--case 0 --resume failed"; }
+diff <(without "$work/split/case_0/result.csv" "wall_s") <(without "$work/resume/case_0/result.csv" "wall_s") > "$work/diff_resume.txt" ||
+  { cat "$work/diff_resume.txt"; fail "the resumed case differs from the uninterrupted one"; }
 
 # A failed run (windowBefore, analysis::windowEndBefore): analysed up to
 # one period before the failure when that leaves two periods of the
@@ -231,6 +271,7 @@ expect2 "stroke_gain" "$sweep" --case 0 --out "$work/bad" --calibrate-from "$wor
 expect2 "$work/nothere" "$sweep" --case 0 --out "$work/bad" --calibrate-from "$work/nothere"
 expect2 "--depth-lattice 0.03" "$sweep" --show 1 --l0 0.02 --depth-lattice 0.03
 expect2 "give --reanalyse the options" "$sweep" --reanalyse --cases 0 --out "$work/split" "${opts[@]}" --set wavemaker.paddle.stroke_gain=1.5
+expect2 "--resume goes with --case" "$sweep" --jobs 1 --resume --out "$work/bad"
 expect2 "three sweep folders" "$sweep" --convergence "$work/conv/0.02,$work/conv/0.04" --out "$work/bad"
 [ ! -e "$work/bad" ] || fail "bad input wrote $work/bad"
 echo "flume_sweep: split-run-collect with GNU parallel and --jobs 2 agree; bad input exits 2"
