@@ -140,7 +140,7 @@ WindowStats windowStats(const Series& s, double t0, double t1, double reference)
     ++w.samples;
   }
   if (!(sw > 0)) {
-    w.mean = w.std = kNaN;
+    w.mean = w.std = w.max_dev = kNaN;
     return w;
   }
   w.mean = s1 / sw;

@@ -46,7 +46,7 @@ DecayFit decayFit(const Series& a, double t0, double cycles);
 
 /// Mean and standard deviation of y over (t0, t1], each sample weighted by
 /// the step that ends at it (a run's steps need not be equal), and the
-/// largest |y - reference| there.
+/// largest |y - reference| there; all three NaN without a sample there.
 struct WindowStats {
   double mean = 0, std = 0, max_dev = 0;
   std::size_t samples = 0;

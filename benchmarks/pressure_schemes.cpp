@@ -139,6 +139,12 @@ std::string failureOf(const RunSummary& s, const std::string& c) {
   return s.completed ? "" : c + ": " + s.failure;
 }
 
+/// The case's figures are computed from what a failed run produced; the
+/// table marks them with the time it stopped.
+void noteFailure(const RunSummary& s, const std::string& c, Row& r) {
+  if (!s.completed) r[c + "_failed_at_s"] = s.sim_time;
+}
+
 // Lobovsky et al. (2014), H = 0.3 m, rho = 997 kg/m^3: sensor 1, 3 mm above
 // the floor on the downstream wall, as the scene's probe s1 reads it.
 std::string caseDambreak(const Scheme& sc, const Options& o, Row& r) {
@@ -157,6 +163,7 @@ std::string caseDambreak(const Scheme& sc, const Options& o, Row& r) {
   r["impact_level"] = f.level;
   r["impact_low_percent"] = 100.0 * f.low_fraction;
   r["dambreak_ms_per_step"] = msPerStep(s);
+  noteFailure(s, "dambreak", r);
   return failureOf(s, "dambreak");
 }
 
@@ -191,6 +198,7 @@ std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   r["held_std_percent"] = 100.0 * w.std / weight;
   r["held_max_dev_percent"] = 100.0 * w.max_dev / weight;
   r["held_ms_per_step"] = msPerStep(s);
+  noteFailure(s, "held", r);
   return failureOf(s, "held");
 }
 
@@ -218,6 +226,7 @@ std::string caseSlosh(const Scheme& sc, const Options& o, Row& r) {
   r["slosh_amplitude_m"] = f.first;
   r["slosh_ratio_6_periods"] = f.ratio;
   r["slosh_ms_per_step"] = msPerStep(s);
+  noteFailure(s, "slosh", r);
   return failureOf(s, "slosh");
 }
 
@@ -237,6 +246,7 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
                        y.y.push_back(sim.bodies().front()->state().angle);
                      });
     if (!sum[model].completed) fail += (fail.empty() ? "" : "; ") + failureOf(sum[model], "tank " + model);
+    if (!sum[model].completed && !r.count("tank_failed_at_s")) noteFailure(sum[model], "tank", r);
   }
   const double h = 0.005, t_from = std::min(2.0, 0.2 * o.tank_duration), deg = 180.0 / kPi;
   const auto& ps = roll["passive_solid"];
@@ -271,7 +281,8 @@ const std::vector<std::string> kColumns = {
     "held_mean_over_weight", "held_std_percent", "held_max_dev_percent", "held_ms_per_step", "slosh_period_s",
     "slosh_linear_period_s", "slosh_damping_ratio", "slosh_amplitude_m", "slosh_ratio_6_periods", "slosh_ms_per_step",
     "tank_roll_amplitude_passive_deg", "tank_roll_amplitude_eom_deg", "tank_rms_difference_deg",
-    "tank_rms_difference_percent", "tank_window_end_s", "tank_ms_per_step"};
+    "tank_rms_difference_percent", "tank_window_end_s", "tank_ms_per_step", "dambreak_failed_at_s",
+    "held_failed_at_s", "slosh_failed_at_s", "tank_failed_at_s"};
 
 std::string num(const Row& r, const std::string& k, int digits) {
   const auto it = r.find(k);
@@ -307,12 +318,17 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < schemes.size(); ++i) {
     const Row& r = rows[i];
-    md << "| " << schemes[i].name << " | " << num(r, "impact_peak", 2) << " (" << num(r, "impact_t_peak", 2) << ") | "
+    // A failed case's first cell says when (its other cells are what the run
+    // produced until then).
+    auto mark = [&](const std::string& c, const std::string& cell) {
+      return r.count(c + "_failed_at_s") ? "failed at " + num(r, c + "_failed_at_s", 2) + " s: " + cell : cell;
+    };
+    md << "| " << schemes[i].name << " | " << mark("dambreak", num(r, "impact_peak", 2)) << " (" << num(r, "impact_t_peak", 2) << ") | "
        << num(r, "impact_arrival", 3) << " | " << num(r, "impact_level", 3) << " | " << num(r, "impact_low_percent", 1)
-       << " % | " << num(r, "held_mean_over_weight", 4) << " | " << num(r, "held_std_percent", 2) << " / "
-       << num(r, "held_max_dev_percent", 1) << " % | " << num(r, "slosh_period_s", 3) << " / "
+       << " % | " << mark("held", num(r, "held_mean_over_weight", 4)) << " | " << num(r, "held_std_percent", 2) << " / "
+       << num(r, "held_max_dev_percent", 1) << " % | " << mark("slosh", num(r, "slosh_period_s", 3)) << " / "
        << num(r, "slosh_linear_period_s", 3) << " s | " << num(r, "slosh_damping_ratio", 4) << " | "
-       << num(r, "slosh_ratio_6_periods", 3) << " | " << num(r, "tank_roll_amplitude_passive_deg", 1) << " / "
+       << num(r, "slosh_ratio_6_periods", 3) << " | " << mark("tank", num(r, "tank_roll_amplitude_passive_deg", 1)) << " / "
        << num(r, "tank_roll_amplitude_eom_deg", 1) << " deg | " << num(r, "tank_rms_difference_deg", 2) << " deg ("
        << num(r, "tank_rms_difference_percent", 1) << " %) | " << num(r, "dambreak_ms_per_step", 1) << " / "
        << num(r, "held_ms_per_step", 1) << " / " << num(r, "slosh_ms_per_step", 1) << " / "

@@ -109,5 +109,6 @@ TEST(PressureAnalysis, WindowStatsAreTimeWeighted) {
   EXPECT_NEAR(w.std, 1.0, 1e-12);
   EXPECT_EQ(w.max_dev, 2.0);
   EXPECT_EQ(w.samples, 101u);
-  EXPECT_TRUE(std::isnan(windowStats(s, 5.0, 6.0, 0.0).mean));
+  const WindowStats empty = windowStats(s, 5.0, 6.0, 0.0);  // no sample in the window
+  EXPECT_TRUE(std::isnan(empty.mean) && std::isnan(empty.std) && std::isnan(empty.max_dev));
 }
