@@ -51,10 +51,12 @@ std::vector<std::size_t> fluidNearHull(const Particles& p, const std::vector<std
 Load hullPressureLoad(const Particles& p, const std::vector<std::size_t>& idx, const std::vector<HullFace>& faces,
                       double l0, double angle, const Vec2& centre, const HullPressureSettings& s) {
   Load l;
-  const SurfaceKernel band_kernel = surfaceKernel(l0);
-  const std::vector<std::size_t> near = s.where == HullPressure::Band && !idx.empty()
-                                            ? fluidNearHull(p, idx, band_kernel.support() + l0)
-                                            : std::vector<std::size_t>{};
+  // The band's kernel and candidates only when the band is asked for: this
+  // runs every step of every equation-of-motion body.
+  const bool band = s.where == HullPressure::Band && !idx.empty();
+  const SurfaceKernel band_kernel = band ? surfaceKernel(l0) : SurfaceKernel{};
+  const std::vector<std::size_t> near =
+      band ? fluidNearHull(p, idx, band_kernel.support() + l0) : std::vector<std::size_t>{};
   for (const auto& f : faces) {
     const std::size_t i = idx[f.k];
     const Vec2 n = rotate(f.normal, angle);
