@@ -79,6 +79,15 @@ def experiment():
     return np.array(t), np.array(p)
 
 
+def finish(fig, ax, png, xlabel, ylabel, title):
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+
+
 def plot_dambreak(runs, png):
     te, pe = experiment()
     fig, ax = plt.subplots(figsize=(9, 4.5))
@@ -89,12 +98,7 @@ def plot_dambreak(runs, png):
     ax.axhspan(2.56, 4.46, color="0.85", zorder=0, label="experiment's peak, 2.5-97.5 % of 100 runs")
     ax.set_xlim(2.0, 7.2)
     ax.set_ylim(-0.2, 11.5)
-    ax.set_xlabel("t sqrt(g/H)")
-    ax.set_ylabel("P / (rho g H) at sensor 1 (3 mm)")
-    ax.set_title("Dam-break wall pressure, H = 0.3 m, l0 = 0.01 m")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(png, dpi=120)
+    finish(fig, ax, png, "t sqrt(g/H)", "P / (rho g H) at sensor 1 (3 mm)", "Dam-break wall pressure, H = 0.3 m, l0 = 0.01 m")
 
 
 def plot_held(runs, png):
@@ -104,12 +108,7 @@ def plot_held(runs, png):
         ax.plot(d["time"], d["barge_Fy"] / WEIGHT, lw=0.6, label=s)
     ax.axhspan(0.99, 1.01, color="0.85", zorder=0, label="goal: +-1 % of the weight")
     ax.set_xlim(1.0, 3.0)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("hull force Fy / weight")
-    ax.set_title("The barge held at its draft in still water (equation of motion)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(png, dpi=120)
+    finish(fig, ax, png, "t [s]", "hull force Fy / weight", "The barge held at its draft in still water (equation of motion)")
 
 
 def first_mode(d, gauges):
@@ -135,12 +134,7 @@ def plot_slosh(runs, png):
     ax.plot(t, 0.0255 * np.exp(-0.005 * w * t), "k--", lw=0.8, label="damping ratio 0.005 (the goal)")
     ax.set_yscale("log")
     ax.set_ylim(1e-4, 0.05)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("|first-mode amplitude| [m]")
-    ax.set_title("Free sloshing, 0.7 m tank, water 0.3 m, 4 cm initial step")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(png, dpi=120)
+    finish(fig, ax, png, "t [s]", "|first-mode amplitude| [m]", "Free sloshing, 0.7 m tank, water 0.3 m, 4 cm initial step")
 
 
 def main(argv):
