@@ -150,7 +150,11 @@ void noteFailure(const RunSummary& s, const std::string& c, Row& r) {
 std::string caseDambreak(const Scheme& sc, const Options& o, Row& r) {
   const auto d = readScene(source("data/dambreak_lobovsky.ini"), withCommon(sc, o, {}));
   const double rho = 997.0, H = 0.3;
-  const PressureProbe probe("s1", Vec2(1.61, 0.003), surfaceKernel(d.sim.l0));
+  // The scene's own probe s1 (its place and settings), as the series column
+  // probe_s1 reads it.
+  auto key = [&](const std::string& k) { return d.vm.at("probe.s1." + k); };
+  const PressureProbe probe("s1", Vec2(key("x").as<double>(), key("y").as<double>()), surfaceKernel(d.sim.l0),
+                            ProbeSettings{key("order").as<int>(), key("dry_fraction").as<double>()});
   analysis::Series p;
   const auto s = run(d, fs::path(o.out) / sc.name / "dambreak", sc.name + " dambreak", [&](const Simulation& sim, const StepReport& st) {
     p.t.push_back(st.time * std::sqrt(kG / H));
@@ -264,8 +268,9 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
     const double amp = amplitude(a);
     r["tank_roll_amplitude_passive_deg"] = amp * deg;
     r["tank_roll_amplitude_eom_deg"] = amplitude(b) * deg;
-    r["tank_rms_difference_deg"] = analysis::rmsDifference(a, b) * deg;
-    r["tank_rms_difference_percent"] = 100.0 * analysis::rmsDifference(a, b) / amp;
+    const double rms = analysis::rmsDifference(a, b);
+    r["tank_rms_difference_deg"] = rms * deg;
+    r["tank_rms_difference_percent"] = 100.0 * rms / amp;
     r["tank_window_end_s"] = t_end;
   }
   r["tank_ms_per_step"] = 0.5 * (msPerStep(sum["passive_solid"]) + msPerStep(sum["equation_of_motion"]));
