@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 namespace mps2d {
@@ -41,6 +43,42 @@ void markFreeSurface(Particles& p, const NeighborList& nb, const KernelConstants
     }
     p.free_surface[i] = surface ? 1 : 0;
   }
+  if (asymmetry > 0.0) anchorClusters(p, nb, kc.re_lap);
+}
+
+void anchorClusters(Particles& p, const NeighborList& nb, double radius) {
+  nb.requireDistances("anchorClusters");
+  const std::size_t N = p.size();
+  // Union-find over the graph of eq 9's matrix (pressure-carrying pairs
+  // within `radius`), serial and in index order so the result does not
+  // depend on the thread count.
+  std::vector<std::uint32_t> parent(N);
+  for (std::size_t i = 0; i < N; ++i) parent[i] = static_cast<std::uint32_t>(i);
+  auto find = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];  // path halving
+    return i;
+  };
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!carriesPressure(p.role[i])) continue;
+    for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
+      const auto j = nb.index[k];
+      if (j <= i || nb.dist[k] >= radius || !carriesPressure(p.role[j])) continue;
+      const auto a = find(static_cast<std::uint32_t>(i)), b = find(j);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint8_t> anchored(N, 0);
+  std::vector<std::uint32_t> sparsest(N, kNone);  // per root: the member of least n
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!carriesPressure(p.role[i])) continue;
+    const auto r = find(static_cast<std::uint32_t>(i));
+    if (p.free_surface[i]) anchored[r] = 1;
+    if (sparsest[r] == kNone || p.number_density[i] < p.number_density[sparsest[r]])
+      sparsest[r] = static_cast<std::uint32_t>(i);
+  }
+  for (std::size_t r = 0; r < N; ++r)
+    if (sparsest[r] != kNone && !anchored[r]) p.free_surface[sparsest[r]] = 1;
 }
 
 void pressureGradient(const Particles& p, const NeighborList& nb, const KernelConstants& kc, Role only,

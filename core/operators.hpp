@@ -86,8 +86,20 @@ void numberDensity(const Particles& p, const NeighborList& nb, const KernelConst
 /// the nearly-symmetric-arrangement test of Khayyer, Gotoh & Shao (2009,
 /// "Enhanced predictions of wave impact pressure by improved incompressible
 /// SPH methods", Appl. Ocean Res. 31, 111), on eq 5's kernel.
+///
+/// The centroid test alone can leave a connected piece of water with no
+/// surface particle (a droplet or a jet whose particles all have balanced
+/// neighbourhoods): its block of eq 9 is then singular and CG fails. So with
+/// asymmetry > 0 every such piece is anchored (anchorClusters).
 void markFreeSurface(Particles& p, const NeighborList& nb, const KernelConstants& kc, double beta,
                      double count_ratio, double asymmetry = 0.0);
+
+/// Every connected set of pressure-carrying particles (connected by pairs
+/// closer than `radius`, the reach of eq 9's matrix: re_lap) with no
+/// free-surface particle gets its member of least number density flagged
+/// (the lowest index among equals), so eq 9 has a Dirichlet condition in
+/// every block and a unique solution.
+void anchorClusters(Particles& p, const NeighborList& nb, double radius);
 
 /// Eq 4 in the stable form of Koshizuka et al.: phi_i is replaced by the
 /// minimum of phi over i and its neighbours within re_n, so the pairwise

@@ -19,6 +19,7 @@
 // round-off (sums of ~30 terms, stated per test).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -587,6 +588,56 @@ TEST(FreeSurfaceAsymmetry, CentroidCriterionOnABlock) {
   markFreeSurface(L.p, nb, kc, 0.97, 0.0, 0.2);
   EXPECT_EQ(L.p.free_surface[L(6, 6)], 0);
   EXPECT_EQ(L.p.free_surface[L(6, 0)], 1);
+}
+
+// Every connected piece of pressure-carrying water keeps a Dirichlet
+// particle (else its block of eq 9 is singular). Two 5 x 5 blocks of fluid
+// 5 l0 apart (four columns of dummies between them, beyond re_lap = 3.1
+// l0) with every flag cleared get one flag each, at the block's particle
+// of least n (a corner); a block that already has a flag gets none; and
+// one block alone, flagged nowhere, gets exactly one.
+TEST(FreeSurfaceAsymmetry, EveryPieceOfWaterKeepsADirichletParticle) {
+  const auto role = [](int i, int) { return i >= 5 && i <= 8 ? Role::Dummy : Role::Fluid; };
+  auto L = lattice(14, 5, role);
+  const auto kc = latticeConstants(KernelType::Linear, kL0, 3.1 * kL0, 3.1 * kL0);
+  const auto nb = neighbours(L.p, 3.3 * kL0);
+  numberDensity(L.p, nb, kc, L.p.number_density);
+  auto flagged = [&](int i0, int i1) {
+    std::vector<std::size_t> f;
+    for (int j = 0; j < 5; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (L.p.free_surface[L(i, j)]) f.push_back(L(i, j));
+    return f;
+  };
+  auto leastN = [&](int i0, int i1) {
+    double m = 1e300;
+    for (int j = 0; j < 5; ++j)
+      for (int i = i0; i <= i1; ++i) m = std::min(m, L.p.number_density[L(i, j)]);
+    return m;
+  };
+  std::fill(L.p.free_surface.begin(), L.p.free_surface.end(), 0);
+  anchorClusters(L.p, nb, kc.re_lap);
+  const auto left = flagged(0, 4), right = flagged(9, 13);
+  ASSERT_EQ(left.size(), 1u);
+  ASSERT_EQ(right.size(), 1u);
+  EXPECT_EQ(L.p.number_density[left[0]], leastN(0, 4));
+  EXPECT_EQ(L.p.number_density[right[0]], leastN(9, 13));
+  EXPECT_EQ(flagged(5, 8).size(), 0u);  // dummies carry no pressure
+  std::fill(L.p.free_surface.begin(), L.p.free_surface.end(), 0);
+  L.p.free_surface[L(2, 2)] = 1;
+  anchorClusters(L.p, nb, kc.re_lap);
+  EXPECT_EQ(flagged(0, 4).size(), 1u);
+  EXPECT_EQ(L.p.free_surface[L(2, 2)], 1);
+  EXPECT_EQ(flagged(9, 13).size(), 1u);
+  // The same blocks 3 l0 apart (two dummy columns) are one piece: one flag.
+  const auto role2 = [](int i, int) { return i >= 5 && i <= 6 ? Role::Dummy : Role::Fluid; };
+  auto M = lattice(12, 5, role2);
+  const auto nb2 = neighbours(M.p, 3.3 * kL0);
+  numberDensity(M.p, nb2, kc, M.p.number_density);
+  anchorClusters(M.p, nb2, kc.re_lap);
+  int n = 0;
+  for (std::size_t i = 0; i < M.p.size(); ++i) n += M.p.free_surface[i];
+  EXPECT_EQ(n, 1);
 }
 
 // ---------------------------------------------------------------------------
