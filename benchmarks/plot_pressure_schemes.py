@@ -103,11 +103,14 @@ def plot_dambreak(runs, png):
 
 def plot_held(runs, png):
     fig, ax = plt.subplots(figsize=(9, 4.5))
+    t_end = 3.0
     for s, path in runs:
         d = series(path, ["time", "barge_Fy"])
         ax.plot(d["time"], d["barge_Fy"] / WEIGHT, lw=0.6, label=s)
+        t_end = max(t_end, d["time"][-1])
     ax.axhspan(0.99, 1.01, color="0.85", zorder=0, label="goal: +-1 % of the weight")
-    ax.set_xlim(1.0, 3.0)
+    ax.axvline(3.0, color="0.5", lw=0.8, ls="--")  # the window (1, 3] s ends, the settled one begins
+    ax.set_xlim(1.0, t_end)
     finish(fig, ax, png, "t [s]", "hull force Fy / weight", "The barge held at its draft in still water (equation of motion)")
 
 

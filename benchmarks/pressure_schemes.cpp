@@ -7,7 +7,8 @@
 //             equation-of-motion model (data/still_water.ini +
 //             data/bodies_test/barge_equation_of_motion.ini, x, y and
 //             rotation locked): mean and noise of the hull force Fy against
-//             the weight over t in (1, 3] s;
+//             the weight over t in (1, 3] s (the window) and over
+//             (3, 7] s, once the water has settled from its lattice start;
 //   slosh     free sloshing (data/sloshing.ini): period and damping ratio of
 //             the first standing mode, fitted over 13 gauges, against linear
 //             theory;
@@ -76,7 +77,10 @@ std::vector<Scheme> builtinSchemes() {
           {"surface_asymmetry", "eq 13 and the neighbour-centroid test (Khayyer, Gotoh & Shao 2009), offset > 0.2 l0",
            {"solver.surface_asymmetry=0.2"}},
           {"band_force", "the equation-of-motion hull force from the fluid's pressure over a 3 l0 band at each face",
-           {"body.barge.hull_pressure=band"}}};
+           {"body.barge.hull_pressure=band"}},
+          {"quiet_force", "shifting and compressibility 1e-8 1/Pa, and a 0.02 s low-pass on the equation-of-motion "
+                          "hull force (lags a 1 s roll by 7 deg)",
+           {"solver.shifting=true", "solver.compressibility=1e-8", "body.barge.force_filter=0.02"}}};
 }
 
 /// NAME (built-in) or NAME:key=value,key=value.
@@ -190,7 +194,7 @@ std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   const auto d = parseScene(text, "still_water.ini + barge_equation_of_motion.ini",
                             withCommon(sc, o,
                                        {"body.barge.lock_x=true", "body.barge.lock_y=true", "body.barge.lock_rotation=true",
-                                        "time.end_time=3"},
+                                        "time.end_time=7"},
                                        true));
   const double weight = 500.0 * 0.3 * 0.1 * kG;  // rho_b W H g [N/m]
   analysis::Series fy;
@@ -212,6 +216,13 @@ std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   r["held_mean_over_weight"] = w.mean / weight;
   r["held_std_percent"] = 100.0 * w.std / weight;
   r["held_max_dev_percent"] = 100.0 * w.max_dev / weight;
+  // The window (1, 3] s holds the water's settling from the lattice
+  // start: the force still climbs 2-3 % of the weight a second there, and
+  // stops by 3 s. (3, 7] s is the settled water's noise.
+  const auto ws = analysis::windowStats(fy, 3.0, 7.0, weight);
+  r["held_settled_mean_over_weight"] = ws.mean / weight;
+  r["held_settled_std_percent"] = 100.0 * ws.std / weight;
+  r["held_settled_max_dev_percent"] = 100.0 * ws.max_dev / weight;
   r["held_ms_per_step"] = msPerStep(s);
   noteFailure(s, "held", r);
   return failureOf(s, "held");
@@ -252,8 +263,11 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
   std::map<std::string, RunSummary> sum;
   std::string fail;
   for (const std::string model : {"passive_solid", "equation_of_motion"}) {
+    // A scheme's body keys are the equation-of-motion hull force's
+    // (hull_pressure, force_filter): the passive solid runs without them.
+    const bool eom = model == "equation_of_motion";
     const auto d = readScene(source("data/oscillating_tank.ini"),
-                             withCommon(sc, o, {"body.barge.model=" + model, "time.end_time=" + std::to_string(o.tank_duration)}, true));
+                             withCommon(sc, o, {"body.barge.model=" + model, "time.end_time=" + std::to_string(o.tank_duration)}, eom));
     auto& y = roll[model];
     sum[model] = run(d, fs::path(o.out) / sc.name / ("tank_" + model), sc.name + " tank " + model,
                      [&](const Simulation& sim, const StepReport& st) {
@@ -290,7 +304,8 @@ const std::vector<std::string> kCases = {"dambreak", "held", "slosh", "tank"};
 
 const std::vector<std::string> kColumns = {
     "impact_peak", "impact_t_peak", "impact_arrival", "impact_level", "impact_low_percent", "dambreak_ms_per_step",
-    "held_mean_over_weight", "held_std_percent", "held_max_dev_percent", "held_ms_per_step", "slosh_period_s",
+    "held_mean_over_weight", "held_std_percent", "held_max_dev_percent", "held_settled_mean_over_weight",
+    "held_settled_std_percent", "held_settled_max_dev_percent", "held_ms_per_step", "slosh_period_s",
     "slosh_linear_period_s", "slosh_damping_ratio", "slosh_amplitude_m", "slosh_ratio_6_periods", "slosh_ms_per_step",
     "tank_roll_amplitude_passive_deg", "tank_roll_amplitude_eom_deg", "tank_rms_difference_deg",
     "tank_rms_difference_percent", "tank_window_end_s", "tank_ms_per_step", "dambreak_failed_at_s",
@@ -323,11 +338,11 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
   md << "Dam break: Lobovsky et al. (2014) sensor 1, P* = p/(rho g H), t* = t sqrt(g/H); the experiment's run "
         "peaks at 3.04 (t* 2.58), arrives at 2.443, level 0.681; its 100 runs' median peak 3.12 "
         "(2.5-97.5 %: 2.56-4.46). Held: the goal is a standard deviation of at most 1 % of the weight and a mean "
-        "within 0.5 %. Sloshing: the goal is a damping ratio of at most 0.005 and the period within 2 % of linear "
+        "within 0.5 %, over t in (1, 3] s; settled: over (3, 7] s, after the water has settled from its lattice start. Sloshing: the goal is a damping ratio of at most 0.005 and the period within 2 % of linear "
         "theory. Tank: the goal is an RMS roll difference of at most 10 % of the amplitude.\n\n";
-  md << "| scheme | peak P* (t*) | arrival t* | level P* | below 0.02 | held Fy mean/W | held std / max dev | "
+  md << "| scheme | peak P* (t*) | arrival t* | level P* | below 0.02 | held Fy mean/W | held std / max dev | settled mean/W, std / max dev | "
         "slosh T / T_lin | slosh zeta | slosh ratio 6 T | tank amplitude P / EoM | tank rms diff | ms/step D/H/S/T |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < schemes.size(); ++i) {
     const Row& r = rows[i];
     // A failed case's first cell says when (its other cells are what the run
@@ -338,7 +353,9 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
     md << "| " << schemes[i].name << " | " << mark("dambreak", num(r, "impact_peak", 2)) << " (" << num(r, "impact_t_peak", 2) << ") | "
        << num(r, "impact_arrival", 3) << " | " << num(r, "impact_level", 3) << " | " << num(r, "impact_low_percent", 1)
        << " % | " << mark("held", num(r, "held_mean_over_weight", 4)) << " | " << num(r, "held_std_percent", 2) << " / "
-       << num(r, "held_max_dev_percent", 1) << " % | " << mark("slosh", num(r, "slosh_period_s", 3)) << " / "
+       << num(r, "held_max_dev_percent", 1) << " % | " << num(r, "held_settled_mean_over_weight", 4) << ", "
+       << num(r, "held_settled_std_percent", 2) << " / " << num(r, "held_settled_max_dev_percent", 1) << " % | "
+       << mark("slosh", num(r, "slosh_period_s", 3)) << " / "
        << num(r, "slosh_linear_period_s", 3) << " s | " << num(r, "slosh_damping_ratio", 4) << " | "
        << num(r, "slosh_ratio_6_periods", 3) << " | " << mark("tank", num(r, "tank_roll_amplitude_passive_deg", 1)) << " / "
        << num(r, "tank_roll_amplitude_eom_deg", 1) << " deg | " << num(r, "tank_rms_difference_deg", 2) << " deg ("

@@ -45,6 +45,12 @@ void EquationOfMotionBody::setAddedMass(const AddedMass& ma) {
   ma_ = ma;
 }
 
+void EquationOfMotionBody::setForceFilter(double tau) {
+  if (!(tau >= 0.0) || !std::isfinite(tau))
+    throw std::invalid_argument("EquationOfMotionBody: the force filter's time constant must be finite and >= 0");
+  force_tau_ = tau;
+}
+
 Eigen::Matrix3d EquationOfMotionBody::worldAddedMass() const {
   // R diag(sway, heave) R^T at the start-of-step angle: frozen over the
   // step with the fluid force it stands for.
@@ -219,7 +225,15 @@ void EquationOfMotionBody::endStep(BodyStepContext& ctx) {
   // The pressures of this step act on the particles where they stood during
   // the step: at state0 (= state until advance; the fluid step does not
   // move Boundary and Dummy particles).
-  hydro_ = hullLoad(ctx.particles, ctx.gravity);
+  const Load step_load = hullLoad(ctx.particles, ctx.gravity);
+  if (force_tau_ > 0.0 && have_load_ && ctx.dt > 0.0) {
+    const double f = ctx.dt / (force_tau_ + ctx.dt);
+    hydro_.force += f * (step_load.force - hydro_.force);
+    hydro_.moment += f * (step_load.moment - hydro_.moment);
+  } else {
+    hydro_ = step_load;
+  }
+  have_load_ = true;
   advance(hydro_, ctx.gravity, ctx.time_new - ctx.dt, ctx.time_new);
   if (constraints_.hinged()) reaction_ = hingeReactionAt(body_.state(), hydro_, ctx.gravity);
   body_.place(ctx.particles, ctx.dt);
@@ -255,11 +269,13 @@ void EquationOfMotionBody::saveState(std::vector<double>& out) const {
                          double(st.nonlinear_iterations), double(st.jacobian_evals)});
   integrator_->saveCarriedState(out);  // e.g. CVODE's reused step size
   if (ma_.any()) out.insert(out.end(), {a_last_[0], a_last_[1], a_last_[2]});  // a^n, with an added mass only
+  if (force_tau_ > 0.0) out.push_back(have_load_ ? 1.0 : 0.0);  // hydro_ above is the filter's state
 }
 
 void EquationOfMotionBody::restoreState(const std::vector<double>& in) {
   const std::size_t n =
-      RigidBody::kStateSize + 5 + kStatsSize + integrator_->carriedStateSize() + (ma_.any() ? 3 : 0);
+      RigidBody::kStateSize + 5 + kStatsSize + integrator_->carriedStateSize() + (ma_.any() ? 3 : 0) +
+      (force_tau_ > 0.0 ? 1 : 0);
   if (in.size() != n)
     throw std::runtime_error("body '" + name_ + "' (equation_of_motion): checkpoint state has " +
                              std::to_string(in.size()) + " values, expected " + std::to_string(n));
@@ -277,7 +293,9 @@ void EquationOfMotionBody::restoreState(const std::vector<double>& in) {
   st.jacobian_evals = static_cast<long>(in[at + 4]);
   integrator_->restoreStats(st);
   integrator_->restoreCarriedState(in.data() + at + kStatsSize);
-  if (ma_.any()) a_last_ << in[n - 3], in[n - 2], in[n - 1];
+  const std::size_t filter_at = n - (force_tau_ > 0.0 ? 1 : 0);
+  if (ma_.any()) a_last_ << in[filter_at - 3], in[filter_at - 2], in[filter_at - 1];
+  if (force_tau_ > 0.0) have_load_ = in[filter_at] != 0.0;
 }
 
 std::string EquationOfMotionBody::integratorSummary() const {

@@ -133,6 +133,16 @@ class EquationOfMotionBody final : public FloatingBody {
   /// std::invalid_argument.
   void setAddedMass(const AddedMass& ma);
   const AddedMass& addedMass() const { return ma_; }
+  /// Time constant tau of a first-order low-pass on the hull load of eqs
+  /// 16-17 before it enters eqs 14-15, L += dt/(tau + dt) (L_step - L), from
+  /// the first step's load (0: off, the default, the load of the step
+  /// itself). The force is what the body and its series see. It is against
+  /// the high-frequency part of the hull pressure's noise (issue 10,
+  /// docs/pressure.md); it lags a motion of period T by atan(2 pi tau / T)
+  /// (RigidBody::phaseLagDegrees). tau < 0 or not finite throws
+  /// std::invalid_argument.
+  void setForceFilter(double tau);
+  double forceFilter() const { return force_tau_; }
   /// a^n of the header: the mean acceleration of the last step
   /// (x, y [m/s^2], theta [rad/s^2]); kept only with an added mass.
   const Eigen::Vector3d& lastAcceleration() const { return a_last_; }
@@ -146,6 +156,8 @@ class EquationOfMotionBody final : public FloatingBody {
   std::vector<HullFace> faces_;
   HullPressureSettings hull_;
   Load hydro_;
+  double force_tau_ = 0.0;
+  bool have_load_ = false;  ///< the filter has its first load (with force_tau_ > 0 only)
   Vec2 reaction_{0, 0};
   Eigen::VectorXd y_;
   AddedMass ma_;

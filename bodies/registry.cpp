@@ -38,6 +38,9 @@ void declareEquationOfMotion(po::options_description& d, const std::string& pref
   addOption<double>(d, prefix, "acceleration_filter", RigidBody::kAccelerationFilter, "s",
                     "time constant of the first-order low-pass on the rigid acceleration fed to the dummies' "
                     "wall condition dP/dn = rho (g - a).n (0: unfiltered)");
+  addOption<double>(d, prefix, "force_filter", 0.0, "s",
+                    "time constant of a first-order low-pass on the hull force and moment of eqs 16-17 before "
+                    "eqs 14-15 use them (0: off); it lags a motion of period T by atan(2 pi tau / T)");
   addOption<std::string>(d, prefix, "added_mass", "off", "",
                          "added-mass correction of eqs 14-15 against the staggered coupling's instability for "
                          "light bodies, (M + M_a) a = F + m g + M_a a_previous: off, estimate (M_a of the body's "
@@ -56,6 +59,7 @@ void validateEquationOfMotion(const po::variables_map& vm, const OptionSource& s
   }
   getChoice(vm, src, prefix, "hull_pressure", hullPressureNames());
   getInRange(vm, src, prefix, "acceleration_filter", 0.0, 1.0);
+  getInRange(vm, src, prefix, "force_filter", 0.0, 1.0);
   parseAddedMassFactor(getOption<std::string>(vm, prefix, "added_mass"), src, joinKey(prefix, "added_mass"));
   integrators::readIntegratorOptions(vm, src, integratorPrefix(prefix));
 }
@@ -89,6 +93,7 @@ std::unique_ptr<FloatingBody> buildEquationOfMotion(const std::string& name, con
     ma.roll *= c;
     eom->setAddedMass(ma);
   }
+  eom->setForceFilter(getOption<double>(vm, prefix, "force_filter"));
   return eom;
 }
 

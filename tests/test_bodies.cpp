@@ -596,6 +596,51 @@ TEST(EquationOfMotion, HydrostaticMomentRightsHeeledBody) {
     }
 }
 
+// body.NAME.force_filter = tau: the load eqs 14-15 use follows the hull
+// load of eqs 16-17 through L += f (L_step - L), f = dt/(tau + dt), from the
+// first step's load. A held barge (all three coordinates locked) in still
+// water to h1 for one step, then to h2: after n more steps the filtered
+// force is F2 + (F1 - F2) (1 - f)^n (to round-off); tau = 0 follows the
+// step's own load at once. A checkpoint taken mid-way and restored into a
+// fresh body continues with the same loads, bit for bit.
+TEST(EquationOfMotion, ForceFilterIsAFirstOrderLowPass) {
+  const Vec2 g(0, -kG);
+  const double dt = 1e-3, tau = 0.01, f = dt / (tau + dt);
+  const std::string held = "lock_x = true\nlock_y = true\nlock_rotation = true\n";
+  auto b = build(barge("equation_of_motion", held + "force_filter = 0.01\n"));
+  auto raw = build(barge("equation_of_motion", held));
+  auto& eom = dynamic_cast<mb::EquationOfMotionBody&>(*b->body);
+  const auto& plain = dynamic_cast<const mb::EquationOfMotionBody&>(*raw->body);
+  EXPECT_EQ(eom.forceFilter(), tau);
+  EXPECT_EQ(plain.forceFilter(), 0.0);
+  hydrostatic(b->p, 0.30);
+  hydrostatic(raw->p, 0.30);
+  stepBody(*b, g, 0.0, dt);
+  stepBody(*raw, g, 0.0, dt);
+  const double F1 = eom.hullLoad(b->p, g).force.y();
+  EXPECT_EQ(eom.hydrodynamicLoad().force.y(), F1);  // the first load is taken whole
+  hydrostatic(b->p, 0.32);
+  hydrostatic(raw->p, 0.32);
+  const double F2 = eom.hullLoad(b->p, g).force.y();
+  ASSERT_GT(F2, 1.2 * F1);
+  std::vector<double> saved;
+  for (int n = 1; n <= 30; ++n) {
+    stepBody(*b, g, n * dt, dt);
+    stepBody(*raw, g, n * dt, dt);
+    EXPECT_NEAR(eom.hydrodynamicLoad().force.y(), F2 + (F1 - F2) * std::pow(1.0 - f, n), 1e-9 * F2) << "step " << n;
+    EXPECT_EQ(plain.hydrodynamicLoad().force.y(), F2);
+    if (n == 10) eom.saveState(saved);
+  }
+  auto c = build(barge("equation_of_motion", held + "force_filter = 0.01\n"));
+  auto& again = dynamic_cast<mb::EquationOfMotionBody&>(*c->body);
+  again.restoreState(saved);
+  hydrostatic(c->p, 0.32);
+  EXPECT_NEAR(again.hydrodynamicLoad().force.y(), F2 + (F1 - F2) * std::pow(1.0 - f, 10), 1e-9 * F2);
+  stepBody(*c, g, 11 * dt, dt);
+  EXPECT_NEAR(again.hydrodynamicLoad().force.y(), F2 + (F1 - F2) * std::pow(1.0 - f, 11), 1e-9 * F2);
+  EXPECT_THROW(again.setForceFilter(-1.0), std::invalid_argument);
+}
+
 // -------------------------------------------- restraints and constraints
 
 /// A vertical spring k from an anchor below to the centre, no gravity, rest
