@@ -188,13 +188,16 @@ std::string caseDambreak(const Scheme& sc, const Options& o, Row& r) {
 
 // The barge of section 3.1 held at its draft: the hull force of the
 // equation-of-motion model (eqs 16-17) must carry the weight, quietly.
+// The window is (1, 3] s; the settled one runs from 3 s to the end.
+constexpr double kHeldSettledFrom = 3.0, kHeldEnd = 7.0;
+
 std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   const std::string text = readFile(source("data/still_water.ini")) + "\n" +
                            readFile(source("data/bodies_test/barge_equation_of_motion.ini"));
   const auto d = parseScene(text, "still_water.ini + barge_equation_of_motion.ini",
                             withCommon(sc, o,
                                        {"body.barge.lock_x=true", "body.barge.lock_y=true", "body.barge.lock_rotation=true",
-                                        "time.end_time=7"},
+                                        "time.end_time=" + std::to_string(kHeldEnd)},
                                        true));
   const double weight = 500.0 * 0.3 * 0.1 * kG;  // rho_b W H g [N/m]
   analysis::Series fy;
@@ -219,7 +222,7 @@ std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   // The window (1, 3] s holds the water's settling from the lattice
   // start: the force still climbs 2-3 % of the weight a second there, and
   // stops by 3 s. (3, 7] s is the settled water's noise.
-  const auto ws = analysis::windowStats(fy, 3.0, 7.0, weight);
+  const auto ws = analysis::windowStats(fy, kHeldSettledFrom, kHeldEnd, weight);
   r["held_settled_mean_over_weight"] = ws.mean / weight;
   r["held_settled_std_percent"] = 100.0 * ws.std / weight;
   r["held_settled_max_dev_percent"] = 100.0 * ws.max_dev / weight;
@@ -338,10 +341,11 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
   md << "Dam break: Lobovsky et al. (2014) sensor 1, P* = p/(rho g H), t* = t sqrt(g/H); the experiment's run "
         "peaks at 3.04 (t* 2.58), arrives at 2.443, level 0.681; its 100 runs' median peak 3.12 "
         "(2.5-97.5 %: 2.56-4.46). Held: the goal is a standard deviation of at most 1 % of the weight and a mean "
-        "within 0.5 %, over t in (1, 3] s; settled: over (3, 7] s, after the water has settled from its lattice start. Sloshing: the goal is a damping ratio of at most 0.005 and the period within 2 % of linear "
+        "within 0.5 %, over t in (1, 3] s; settled: over (3, 7] s, after the water has settled from its lattice "
+        "start. Sloshing: the goal is a damping ratio of at most 0.005 and the period within 2 % of linear "
         "theory. Tank: the goal is an RMS roll difference of at most 10 % of the amplitude.\n\n";
-  md << "| scheme | peak P* (t*) | arrival t* | level P* | below 0.02 | held Fy mean/W | held std / max dev | settled mean/W, std / max dev | "
-        "slosh T / T_lin | slosh zeta | slosh ratio 6 T | tank amplitude P / EoM | tank rms diff | ms/step D/H/S/T |\n";
+  md << "| scheme | peak P* (t*) | arrival t* | level P* | below 0.02 | held Fy mean/W | held std / max dev | "
+        "settled mean/W, std / max dev | slosh T / T_lin | slosh zeta | slosh ratio 6 T | tank amplitude P / EoM | tank rms diff | ms/step D/H/S/T |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < schemes.size(); ++i) {
     const Row& r = rows[i];

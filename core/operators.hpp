@@ -98,7 +98,9 @@ void markFreeSurface(Particles& p, const NeighborList& nb, const KernelConstants
 /// closer than `radius`, the reach of eq 9's matrix: re_lap) with no
 /// free-surface particle gets its member of least number density flagged
 /// (the lowest index among equals), so eq 9 has a Dirichlet condition in
-/// every block and a unique solution.
+/// every block and a unique solution. Dry dummies (P = 0 in eq 9) are not
+/// counted: a piece held only by them gets a flag it did not need, which
+/// costs accuracy at one particle, never solvability.
 void anchorClusters(Particles& p, const NeighborList& nb, double radius);
 
 /// Eq 4 in the stable form of Koshizuka et al.: phi_i is replaced by the

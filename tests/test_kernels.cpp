@@ -595,7 +595,7 @@ TEST(FreeSurfaceAsymmetry, CentroidCriterionOnABlock) {
 // 5 l0 apart (four columns of dummies between them, beyond re_lap = 3.1
 // l0) with every flag cleared get one flag each, at the block's particle
 // of least n (a corner); a block that already has a flag gets none; and
-// one block alone, flagged nowhere, gets exactly one.
+// the same blocks 3 l0 apart (within re_lap) are one piece and get one.
 TEST(FreeSurfaceAsymmetry, EveryPieceOfWaterKeepsADirichletParticle) {
   const auto role = [](int i, int) { return i >= 5 && i <= 8 ? Role::Dummy : Role::Fluid; };
   auto L = lattice(14, 5, role);
