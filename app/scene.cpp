@@ -88,6 +88,13 @@ void declareSolver(po::options_description& d) {
   addOption<bool>(d, "solver", "clip_negative_dummy_pressure", def.clip_dummy_pressure, "",
                   "the pressure gradient (eq 4) sees wet dummies' extrapolated pressure clipped at zero "
                   "(eq 9 keeps the linear extrapolation)");
+  addOption<std::string>(d, "solver", "gradient", gradientFormName(def.gradient), "",
+                         "pressure gradient in the corrector: minimum (eq 4 with P_min, Koshizuka et al.) or "
+                         "corrected (P_i and the inverse moment matrix, Khayyer & Gotoh 2011; not repulsive: "
+                         "use with solver.dynamic_stabilization)");
+  addOption<double>(d, "solver", "dynamic_stabilization", def.dynamic_stabilization, "l0",
+                    "pairs closer than this get the relative normal velocity that parts them to it in one step "
+                    "(after Tsuruta, Khayyer & Gotoh 2013); 0: off");
   addOption<bool>(d, "solver", "collision", def.collision.enabled, "", "Koshizuka's collision model against clustering");
   addOption<double>(d, "solver", "collision_distance", def.collision.distance, "l0", "collision distance alpha l0");
   addOption<double>(d, "solver", "collision_restitution", def.collision.restitution, "", "restitution coefficient e of collisions");
@@ -358,6 +365,8 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   s.pressure.amg_strong_threshold = getInRange<double>(vm, src, "solver", "amg_strong_threshold", 0.0, 1.0);
   s.pressure.amg_reuse_steps = getInRange<int>(vm, src, "solver", "amg_reuse_steps", 1, 1000);
   s.pressure.amg_rebuild_growth = getInRange<double>(vm, src, "solver", "amg_rebuild_growth", 1.0, 100.0);
+  s.gradient = gradientFormFromName(getChoice(vm, src, "solver", "gradient", gradientFormNames()));
+  s.dynamic_stabilization = getInRange<double>(vm, src, "solver", "dynamic_stabilization", 0.0, 1.0);
   s.collision.enabled = getOption<bool>(vm, "solver", "collision");
   s.collision.distance = getInRange<double>(vm, src, "solver", "collision_distance", 0.01, 1.0);
   s.collision.restitution = getInRange<double>(vm, src, "solver", "collision_restitution", 0.0, 1.0);

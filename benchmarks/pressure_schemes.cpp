@@ -76,6 +76,14 @@ std::vector<Scheme> builtinSchemes() {
            {"solver.shifting=true"}},
           {"surface_asymmetry", "eq 13 and the neighbour-centroid test (Khayyer, Gotoh & Shao 2009), offset > 0.2 l0",
            {"solver.surface_asymmetry=0.2"}},
+          {"corrected", "the corrected gradient (Khayyer & Gotoh 2011: P_i and the inverse moment matrix) with the "
+                        "default collision model",
+           {"solver.gradient=corrected"}},
+          {"corrected_ds", "the corrected gradient with dynamic stabilisation (after Tsuruta et al. 2013, d_DS = 0.9 l0) "
+                           "in place of the collision model",
+           {"solver.gradient=corrected", "solver.dynamic_stabilization=0.9", "solver.collision=false"}},
+          {"minimum_ds", "dynamic stabilisation (d_DS = 0.9 l0) in place of the collision model, the default gradient",
+           {"solver.dynamic_stabilization=0.9", "solver.collision=false"}},
           {"band_force", "the equation-of-motion hull force from the fluid's pressure over a 3 l0 band at each face",
            {"body.barge.hull_pressure=band"}},
           {"quiet_force", "shifting and compressibility 1e-8 1/Pa, and a 0.02 s low-pass on the equation-of-motion "

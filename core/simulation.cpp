@@ -156,10 +156,15 @@ PressureReport Simulation::solvePressure(double dt) {
   return ppe_.solve(p_, s_.pressure);
 }
 
-// Eqs 10-12: u' = -dt/rho grad P (eq 4, minimum-pressure form), u = u* + u',
-// r = r* + dt u'.
+// Eqs 10-12: u' = -dt/rho grad P (eq 4, minimum-pressure form, or the
+// corrected gradient), u = u* + u', r = r* + dt u'; then, if asked, the
+// dynamic stabilisation that keeps pairs apart where the corrected gradient
+// does not.
 void Simulation::correct(double dt) {
-  pressureGradient(p_, nb_, kc_, Role::Fluid, dummyPressure(), scratch_vec_);
+  if (s_.gradient == GradientForm::Corrected)
+    correctedPressureGradient(p_, nb_, kc_, Role::Fluid, dummyPressure(), scratch_vec_);
+  else
+    pressureGradient(p_, nb_, kc_, Role::Fluid, dummyPressure(), scratch_vec_);
   const std::size_t N = p_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i) {
@@ -168,6 +173,7 @@ void Simulation::correct(double dt) {
     p_.vel[i] += du;
     p_.pos[i] += dt * du;
   }
+  if (s_.dynamic_stabilization > 0.0) dynamicStabilization(p_, nb_, s_.dynamic_stabilization * s_.l0, dt);
 }
 
 // Energy of everything the predictor moves (free fluid and passively moving

@@ -18,6 +18,7 @@
 #include "particles.hpp"
 #include "pressure.hpp"
 #include "shifting.hpp"
+#include "stabilization.hpp"
 
 namespace mps2d {
 
@@ -77,6 +78,8 @@ struct SimulationSettings {
   double beta = 0.97;      ///< eq 13
   double surface_count_ratio = 0.0;  ///< auxiliary neighbour-count criterion (0: eq 13 alone)
   double surface_asymmetry = 0.0;    ///< neighbour-centroid criterion, in l0 (0: off; markFreeSurface)
+  GradientForm gradient = GradientForm::Minimum;  ///< eq 4's form in the corrector (core/stabilization.hpp)
+  double dynamic_stabilization = 0.0;  ///< d_DS of Tsuruta et al. (2013), in l0 (0: off)
   PressureSettings pressure;
   CollisionSettings collision;
   ShiftingSettings shifting;

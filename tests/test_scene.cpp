@@ -150,6 +150,13 @@ TEST(SceneParse, UnknownChoiceListsValidNames) {
   EXPECT_TRUE(has(m, "standard")) << m;
   EXPECT_TRUE(has(m, "tanaka_masunaga")) << m;
 
+  m = inputErrorOf(sceneText("l0 = 0.01\n", "gradient = corected\n"));
+  ASSERT_FALSE(m.empty());
+  EXPECT_TRUE(has(m, "solver.gradient")) << m;
+  EXPECT_TRUE(has(m, "corected")) << m;
+  EXPECT_TRUE(has(m, "minimum")) << m;
+  EXPECT_TRUE(has(m, "corrected")) << m;
+
   m = inputErrorOf(sceneText("l0 = 0.01\n", "dummy_pressure = dirichlet\n"));
   ASSERT_FALSE(m.empty());
   EXPECT_TRUE(has(m, "neumann")) << m;
@@ -560,6 +567,9 @@ TEST(SceneParse, UnsetKeysGiveTheLibrarysDefaultSettings) {
   EXPECT_EQ(s.clip_dummy_pressure, def.clip_dummy_pressure);
   EXPECT_EQ(s.beta, def.beta);
   EXPECT_EQ(s.surface_count_ratio, def.surface_count_ratio);
+  EXPECT_EQ(s.surface_asymmetry, def.surface_asymmetry);
+  EXPECT_EQ(s.gradient, def.gradient);
+  EXPECT_EQ(s.dynamic_stabilization, def.dynamic_stabilization);
   EXPECT_EQ(s.pressure.source, def.pressure.source);
   EXPECT_EQ(s.pressure.relaxation, def.pressure.relaxation);
   EXPECT_EQ(s.pressure.gamma, def.pressure.gamma);
