@@ -162,7 +162,7 @@ PressureReport Simulation::solvePressure(double dt) {
 // does not.
 void Simulation::correct(double dt) {
   if (s_.gradient == GradientForm::Corrected)
-    correctedPressureGradient(p_, nb_, kc_, Role::Fluid, dummyPressure(), scratch_vec_);
+    correctedPressureGradient(p_, nb_, kc_, Role::Fluid, dummyPressure(), s_.gradient_minimum_weight, scratch_vec_);
   else
     pressureGradient(p_, nb_, kc_, Role::Fluid, dummyPressure(), scratch_vec_);
   const std::size_t N = p_.size();

@@ -79,6 +79,7 @@ struct SimulationSettings {
   double surface_count_ratio = 0.0;  ///< auxiliary neighbour-count criterion (0: eq 13 alone)
   double surface_asymmetry = 0.0;    ///< neighbour-centroid criterion, in l0 (0: off; markFreeSurface)
   GradientForm gradient = GradientForm::Minimum;  ///< eq 4's form in the corrector (core/stabilization.hpp)
+  double gradient_minimum_weight = 0.0;  ///< corrected gradient: weight of the minimum form's repulsion (core/stabilization.hpp)
   double dynamic_stabilization = 0.0;  ///< d_DS of Tsuruta et al. (2013), in l0 (0: off)
   PressureSettings pressure;
   CollisionSettings collision;

@@ -18,7 +18,7 @@ const char* gradientFormName(GradientForm g) { return g == GradientForm::Minimum
 std::vector<std::string> gradientFormNames() { return {"minimum", "corrected"}; }
 
 void correctedPressureGradient(const Particles& p, const NeighborList& nb, const KernelConstants& kc, Role only,
-                               const DummyPressure& dummies, std::vector<Vec2>& grad) {
+                               const DummyPressure& dummies, double minimum_weight, std::vector<Vec2>& grad) {
   nb.requireDistances("correctedPressureGradient");
   const std::size_t N = p.size();
   grad.assign(N, Vec2::Zero());
@@ -26,8 +26,8 @@ void correctedPressureGradient(const Particles& p, const NeighborList& nb, const
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i) {
     if (p.role[i] != only) continue;
-    double mxx = 0.0, mxy = 0.0, myy = 0.0, n = 0.0;
-    Vec2 g = Vec2::Zero();
+    double mxx = 0.0, mxy = 0.0, myy = 0.0, n = 0.0, pmin = p.pressure[i];
+    Vec2 g = Vec2::Zero(), crowd = Vec2::Zero();  // crowd: sum w e / r
     for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
       const double r = nb.dist[k];
       if (!(r < re) || r <= 0.0) continue;
@@ -47,6 +47,8 @@ void correctedPressureGradient(const Particles& p, const NeighborList& nb, const
       myy += w * e.y() * e.y();
       n += w;
       g += (pj - p.pressure[i]) / r * w * e;
+      crowd += w / r * e;
+      pmin = std::min(pmin, pj);
     }
     if (n <= 0.0) continue;
     // M = (1/n0) sum w e e^T; the 1/n0 of M and of the sum cancel in C_i g.
@@ -57,6 +59,7 @@ void correctedPressureGradient(const Particles& p, const NeighborList& nb, const
     } else {
       grad[i] = (kDim / n) * g;  // C_i = (d n0/n) I: the isotropic neighbourhood's
     }
+    if (minimum_weight > 0.0) grad[i] += minimum_weight * (kDim / kc.n0) * (p.pressure[i] - pmin) * crowd;
   }
 }
 

@@ -42,13 +42,18 @@ const char* gradientFormName(GradientForm g);
 std::vector<std::string> gradientFormNames();
 
 /// The corrected gradient of the header on particles of role `only`, over
-/// neighbours within re_n that carry pressure (dummies as `dummies` says).
+/// neighbours within re_n that carry pressure (dummies as `dummies` says),
+/// plus `minimum_weight` times the part the minimum form of eq 4 adds to
+/// the plain one, (d/n0) (P_i - P_min) sum_j r_ij w_ij / r_ij^2: a
+/// repulsion of each particle from the side where its neighbours crowd,
+/// as strong as the pressure varies around it. Weight 0 is the corrected
+/// gradient alone; 1 adds the whole of Koshizuka's stabilisation to it.
 /// Reads the list's stored distances, as pressureGradient does. Where the
 /// moment matrix is nearly singular (det below a quarter of (trace/2)^2: a
 /// neighbourhood drawn out along a line, a splash) C_i falls back to the
 /// isotropic (d n0/n_i) I that a full neighbourhood gives.
 void correctedPressureGradient(const Particles& p, const NeighborList& nb, const KernelConstants& kc, Role only,
-                               const DummyPressure& dummies, std::vector<Vec2>& grad);
+                               const DummyPressure& dummies, double minimum_weight, std::vector<Vec2>& grad);
 
 /// Dynamic stabilisation: for fluid-role particles i and every non-dummy
 /// neighbour j closer than `distance` (m) at the current positions, the

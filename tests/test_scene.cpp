@@ -569,6 +569,7 @@ TEST(SceneParse, UnsetKeysGiveTheLibrarysDefaultSettings) {
   EXPECT_EQ(s.surface_count_ratio, def.surface_count_ratio);
   EXPECT_EQ(s.surface_asymmetry, def.surface_asymmetry);
   EXPECT_EQ(s.gradient, def.gradient);
+  EXPECT_EQ(s.gradient_minimum_weight, def.gradient_minimum_weight);
   EXPECT_EQ(s.dynamic_stabilization, def.dynamic_stabilization);
   EXPECT_EQ(s.pressure.source, def.pressure.source);
   EXPECT_EQ(s.pressure.relaxation, def.pressure.relaxation);

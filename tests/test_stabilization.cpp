@@ -74,7 +74,7 @@ TEST(CorrectedGradient, LinearFieldOnAJitteredCloudIsExact) {
   for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] = a.dot(p.pos[i]) + 5000.0;
   std::vector<Vec2> corr, minimum;
   const DummyPressure none{false, Vec2(0, -kG)};
-  correctedPressureGradient(p, nb, kc, Role::Fluid, none, corr);
+  correctedPressureGradient(p, nb, kc, Role::Fluid, none, 0.0, corr);
   pressureGradient(p, nb, kc, Role::Fluid, none, minimum);
   int checked = 0;
   double worst_minimum = 0.0;
@@ -107,7 +107,7 @@ TEST(CorrectedGradient, HydrostaticToTheSurfaceOverNeumannDummies) {
     p.pressure[i] = p.role[i] == Role::Dummy ? 0.0 : kRho * kG * (h - p.pos[i].y());
   std::vector<Vec2> corr, minimum;
   const DummyPressure neumann{true, Vec2(0, -kG)};
-  correctedPressureGradient(p, nb, kc, Role::Fluid, neumann, corr);
+  correctedPressureGradient(p, nb, kc, Role::Fluid, neumann, 0.0, corr);
   pressureGradient(p, nb, kc, Role::Fluid, neumann, minimum);
   int top = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -144,7 +144,7 @@ TEST(CorrectedGradient, DegenerateNeighbourhoodFallsBackToIsotropic) {
   const auto kc = latticeConstants(KernelType::Linear, kL0, 3.1 * kL0, 3.1 * kL0);
   const auto nb = neighbours(p, 3.3 * kL0);
   std::vector<Vec2> g;
-  correctedPressureGradient(p, nb, kc, Role::Fluid, DummyPressure{false, Vec2(0, -kG)}, g);
+  correctedPressureGradient(p, nb, kc, Role::Fluid, DummyPressure{false, Vec2(0, -kG)}, 0.0, g);
   std::size_t mid = 0;
   for (std::size_t i = 0; i < 3; ++i)
     if (std::abs(p.pos[i].x()) < 1e-12) mid = i;
@@ -220,4 +220,30 @@ TEST(DynamicStabilization, OnlyPairsThatWouldStayTooCloseAreChanged) {
 TEST(GradientForm, NamesRoundTripAndUnknownIsRefused) {
   for (const auto& n : gradientFormNames()) EXPECT_EQ(gradientFormName(gradientFormFromName(n)), n);
   EXPECT_THROW(gradientFormFromName("corected"), std::invalid_argument);
+}
+
+// solver.gradient_minimum_weight: what the weight adds is that weight times
+// the part the minimum form adds to plain eq 4, (d/n0) (P_i - P_min) sum r w / r^2.
+// On the jittered cloud of the first test (where that part is not zero)
+// with a linear field, [corrected, weight 0.4] - [corrected, weight 0] must
+// equal 0.4 ([minimum form] - [plain eq 4]). Tolerance 1e-9 |a|.
+TEST(CorrectedGradient, MinimumWeightAddsThatShareOfTheMinimumFormsRepulsion) {
+  auto p = cloud(16, 16, 0.2);
+  const auto kc = latticeConstants(KernelType::Linear, kL0, 3.1 * kL0, 3.1 * kL0);
+  const auto nb = neighbours(p, 3.3 * kL0);
+  const Vec2 a(3000.0, -2000.0);
+  for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] = a.dot(p.pos[i]) + 5000.0;
+  std::vector<Vec2> c0, c4, minimum, plain;
+  const DummyPressure none{false, Vec2(0, -kG)};
+  correctedPressureGradient(p, nb, kc, Role::Fluid, none, 0.0, c0);
+  correctedPressureGradient(p, nb, kc, Role::Fluid, none, 0.4, c4);
+  pressureGradient(p, nb, kc, Role::Fluid, none, minimum);
+  gradient(p, nb, kc, p.pressure, plain);
+  double largest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 expected = 0.4 * (minimum[i] - plain[i]);
+    EXPECT_NEAR((c4[i] - c0[i] - expected).norm(), 0.0, 1e-9 * a.norm()) << "particle " << i;
+    largest = std::max(largest, expected.norm());
+  }
+  EXPECT_GT(largest, 0.01 * a.norm());  // the part is there to be tested
 }
