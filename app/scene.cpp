@@ -95,6 +95,9 @@ void declareSolver(po::options_description& d) {
   addOption<double>(d, "solver", "gradient_minimum_weight", def.gradient_minimum_weight, "",
                     "gradient = corrected: adds this times the repulsion the minimum form of eq 4 adds to the plain "
                     "one, (d/n0) (P_i - P_min) sum r w / r^2 (0: the corrected gradient alone, 1: all of it)");
+  addOption<double>(d, "solver", "surface_depth", def.surface_depth, "l0",
+                    "free-surface particles (eq 13) carry rho |g| surface_depth l0 instead of 0: the surface's P = 0 "
+                    "this far above their centres (a still lattice's top row is half a spacing below it)");
   addOption<double>(d, "solver", "dynamic_stabilization", def.dynamic_stabilization, "l0",
                     "pairs closer than this get the relative normal velocity that parts them to it in one step "
                     "(after Tsuruta, Khayyer & Gotoh 2013); 0: off");
@@ -370,6 +373,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   s.pressure.amg_rebuild_growth = getInRange<double>(vm, src, "solver", "amg_rebuild_growth", 1.0, 100.0);
   s.gradient = gradientFormFromName(getChoice(vm, src, "solver", "gradient", gradientFormNames()));
   s.gradient_minimum_weight = getInRange<double>(vm, src, "solver", "gradient_minimum_weight", 0.0, 1.0);
+  s.surface_depth = getInRange<double>(vm, src, "solver", "surface_depth", 0.0, 2.0);
   s.dynamic_stabilization = getInRange<double>(vm, src, "solver", "dynamic_stabilization", 0.0, 1.0);
   s.collision.enabled = getOption<bool>(vm, "solver", "collision");
   s.collision.distance = getInRange<double>(vm, src, "solver", "collision_distance", 0.01, 1.0);

@@ -79,11 +79,11 @@ std::vector<Scheme> builtinSchemes() {
           {"corrected", "the corrected gradient (Khayyer & Gotoh 2011: P_i and the inverse moment matrix) with the "
                         "default collision model",
            {"solver.gradient=corrected"}},
-          {"corrected_ds", "the corrected gradient with dynamic stabilisation (after Tsuruta et al. 2013, d_DS = 0.9 l0) "
+          {"corrected_half", "the corrected gradient plus half the minimum form's repulsion (solver.gradient_minimum_weight = 0.5)",
+           {"solver.gradient=corrected", "solver.gradient_minimum_weight=0.5"}},
+          {"corrected_ds", "the corrected gradient with dynamic stabilisation (after Tsuruta et al. 2013, d_DS = 0.8 l0) "
                            "in place of the collision model",
-           {"solver.gradient=corrected", "solver.dynamic_stabilization=0.9", "solver.collision=false"}},
-          {"minimum_ds", "dynamic stabilisation (d_DS = 0.9 l0) in place of the collision model, the default gradient",
-           {"solver.dynamic_stabilization=0.9", "solver.collision=false"}},
+           {"solver.gradient=corrected", "solver.dynamic_stabilization=0.8", "solver.collision=false"}},
           {"band_force", "the equation-of-motion hull force from the fluid's pressure over a 3 l0 band at each face",
            {"body.barge.hull_pressure=band"}},
           {"quiet_force", "shifting and compressibility 1e-8 1/Pa, and a 0.02 s low-pass on the equation-of-motion "

@@ -115,15 +115,19 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
         const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
         if (dummy) {
           if (dummies.dry(p, j)) {
-            diag += a;  // P_j = 0, as on the free surface
+            diag += a;  // P_j the free surface's value
+            known += a * p.density[j] * s.surface_head;
           } else {
             // a (P_i - P_j) with P_j - P_i known: moves to the right-hand side.
             known += a * dummies.differenceFrom(p, i, j);
           }
           continue;
         }
-        diag += a;  // a free-surface neighbour contributes P_j = 0 (Dirichlet)
-        if (row_of_[j] >= 0) row.emplace_back(static_cast<int>(row_of_[j]), -a);
+        diag += a;  // a free-surface neighbour contributes its Dirichlet value
+        if (row_of_[j] >= 0)
+          row.emplace_back(static_cast<int>(row_of_[j]), -a);
+        else
+          known += a * p.density[j] * s.surface_head;
       }
       // An unknown with no neighbour at all would make A singular: pin it to 0.
       const bool pinned = diag <= 0.0;
@@ -179,7 +183,8 @@ PressureReport PressureSolver::solve(Particles& p, const PressureSettings& s) {
     rep.setup_seconds = r.setup_seconds;
     rep.pattern_reused = r.pattern_reused;
   }
-  for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.pressure[i] = carriesPressure(p.role[i]) && p.free_surface[i] ? p.density[i] * s.surface_head : 0.0;
   for (std::size_t r = 0; r < M; ++r) {
     const double v = x_[static_cast<Eigen::Index>(r)];
     p.pressure[particle_of_row_[r]] = (s.clip_negative && v < 0.0) ? 0.0 : v;

@@ -347,3 +347,34 @@ TEST(PressureEquation, HydrostaticFirstStepFromRest) {
               n.max_abs_p_error / (rho * g * l0), n.max_interior_speed / (g * dt), n.bottom_mean_vy / (g * dt));
   EXPECT_LT(n.bottom_mean_vy, -0.2 * g * dt);
 }
+
+// solver.surface_depth: the free-surface particles carry rho |g| delta l0
+// instead of 0 (and dry dummies with them), which moves eq 9's Dirichlet
+// datum: the solution below must shift by exactly that constant (A of eq 9
+// has zero row sums over unknowns and Dirichlet neighbours together, and
+// the dummies' known terms are differences), and the velocities, which see
+// pressure only through differences, must not change. One step from rest of
+// still_water.ini with delta = 0.5 against delta = 0. Tolerances: 1e-3 rho g
+// l0 on the shift (the solves stop at a relative residual of 1e-8 of a
+// ~3 kPa field), 1e-6 g dt on the velocities.
+TEST(PressureEquation, SurfaceDepthShiftsTheDatumAndNothingElse) {
+  const double rho = 1000.0, g = 9.81, dt = 1e-3, l0 = 0.01;
+  auto a = stillWater({});
+  auto b = stillWater({"solver.surface_depth=0.5"});
+  a.sim->step();
+  b.sim->step();
+  const auto& pa = a.sim->particles();
+  const auto& pb = b.sim->particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  std::size_t surface = 0, checked = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    ASSERT_EQ(pa.id[i], pb.id[i]);
+    if (pa.role[i] == Role::Dummy) continue;
+    EXPECT_NEAR(pb.pressure[i] - pa.pressure[i], 0.5 * rho * g * l0, 1e-3 * rho * g * l0) << "particle " << pa.id[i];
+    EXPECT_NEAR((pb.vel[i] - pa.vel[i]).norm(), 0.0, 1e-6 * g * dt) << "particle " << pa.id[i];
+    surface += pb.free_surface[i];
+    ++checked;
+  }
+  EXPECT_GT(surface, 100u);
+  EXPECT_GT(checked, 2000u);
+}

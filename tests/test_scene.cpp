@@ -571,6 +571,7 @@ TEST(SceneParse, UnsetKeysGiveTheLibrarysDefaultSettings) {
   EXPECT_EQ(s.gradient, def.gradient);
   EXPECT_EQ(s.gradient_minimum_weight, def.gradient_minimum_weight);
   EXPECT_EQ(s.dynamic_stabilization, def.dynamic_stabilization);
+  EXPECT_EQ(s.surface_depth, def.surface_depth);
   EXPECT_EQ(s.pressure.source, def.pressure.source);
   EXPECT_EQ(s.pressure.relaxation, def.pressure.relaxation);
   EXPECT_EQ(s.pressure.gamma, def.pressure.gamma);
