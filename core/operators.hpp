@@ -51,7 +51,7 @@ struct DummyPressure {
   bool neumann = true;
   Vec2 gravity{0.0, -9.81};
   bool clip_negative = false;
-  double surface_head = 0.0;  ///< the free surface's Dirichlet pressure / density (PressureSettings) [m^2/s^2]
+  double surface_pressure = 0.0;  ///< the free surface's Dirichlet pressure (PressureSettings) [Pa]
   bool dry(const Particles& p, std::size_t j) const {
     const auto b = p.boundary_of[j];
     return b >= 0 && p.free_surface[static_cast<std::size_t>(b)];
@@ -62,7 +62,7 @@ struct DummyPressure {
   }
   /// P_j as particle i sees it (the gradient, eq 4).
   double pressureOf(const Particles& p, std::size_t i, std::size_t j) const {
-    if (dry(p, j)) return p.density[j] * surface_head;  // as on the free surface
+    if (dry(p, j)) return surface_pressure;  // as on the free surface
     const double v = p.pressure[i] + differenceFrom(p, i, j);
     return clip_negative ? std::max(0.0, v) : v;
   }

@@ -80,10 +80,12 @@ struct PressureSettings {
   int amg_reuse_steps = 10;                 ///< cg_amg: steps one hierarchy serves at most
   double amg_rebuild_growth = 1.5;          ///< cg_amg: rebuild when iterations grow by this factor
   bool clip_negative = true;      ///< P < 0 -> 0 after the solve
-  /// Free-surface particles (eq 13) carry the Dirichlet value rho_j times
-  /// this, not 0: rho |g| delta l0 puts P = 0 a depth delta l0 above their
-  /// centres (solver.surface_depth; the Simulation sets it) [m^2/s^2].
-  double surface_head = 0.0;
+  /// Free-surface particles (eq 13) carry this Dirichlet value, not 0:
+  /// rho |g| delta l0, rho the water's, puts P = 0 a depth delta l0 above
+  /// their centres (solver.surface_depth; the Simulation sets it). One value
+  /// for every particle: a passive body's surface particles get the water's,
+  /// or the datum would step at the waterline [Pa].
+  double surface_pressure = 0.0;
 };
 
 struct PressureReport {
