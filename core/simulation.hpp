@@ -80,11 +80,11 @@ struct SimulationSettings {
   double surface_asymmetry = 0.0;    ///< neighbour-centroid criterion, in l0 (0: off; markFreeSurface)
   GradientForm gradient = GradientForm::Minimum;  ///< eq 4's form in the corrector (core/stabilization.hpp)
   double gradient_minimum_weight = 0.0;  ///< corrected gradient: weight of the minimum form's repulsion (core/stabilization.hpp)
-  double dynamic_stabilization = 0.0;
+  double dynamic_stabilization = 0.0;  ///< d_DS of Tsuruta et al. (2013), in l0 (0: off)
   /// The free surface's P = 0 lies this far above the surface particles'
   /// centres, in l0: they get rho |g| surface_depth l0, rho the water's
   /// (0: eq 13 as written).
-  double surface_depth = 0.0;  ///< d_DS of Tsuruta et al. (2013), in l0 (0: off)
+  double surface_depth = 0.0;
   PressureSettings pressure;
   CollisionSettings collision;
   ShiftingSettings shifting;
