@@ -27,11 +27,8 @@ std::size_t collide(Particles& p, const NeighborList& nb, const CollisionSetting
       const double r2 = rij.squaredNorm();
       if (!(r2 < reach2)) continue;  // r >= dc and r >= dmin: neither pushes
       const double r = std::sqrt(r2);
-      // Kinematic (wall, boundary) partners have infinite mass.
-      const double share = p.role[j] == Role::Fluid ? p.density[j] / (p.density[i] + p.density[j]) : 1.0;
-      // Coincident particles have no line of centres: part them along x, the
-      // lower id to the left, the same choice seen from either side.
-      const Vec2 e = r > 1e-9 * l0 ? Vec2(rij / r) : Vec2(p.id[i] < p.id[j] ? 1.0 : -1.0, 0.0);
+      const double share = pairShare(p, i, j);
+      const Vec2 e = lineOfCentres(p, i, j, rij, r, 1e-9 * l0);
       if (r < dmin) dx[i] -= share * (dmin - r) * e;
       if (r >= dc) continue;
       const double vn = (p.vel[i] - p.vel[j]).dot(e);  // > 0: approaching

@@ -98,16 +98,6 @@ void pressureGradient(const Particles& p, const NeighborList& nb, const KernelCo
 #pragma omp for schedule(static)
   for (std::size_t i = 0; i < N; ++i) {
     if (p.role[i] != only) continue;
-    // Pressure of neighbour j as i sees it (nullopt-like: false when j does not enter).
-    auto pressureOf = [&](std::size_t j, double& pj) {
-      if (carriesPressure(p.role[j])) {
-        pj = p.pressure[j];
-        return true;
-      }
-      if (!dummies.neumann) return false;
-      pj = dummies.pressureOf(p, i, j);
-      return true;
-    };
     // One pass over the list gathers the neighbours inside re_n with their
     // pressure and finds P_min; eq 4 then runs over that short gather.
     double pmin = p.pressure[i], pj = 0.0;
@@ -116,7 +106,7 @@ void pressureGradient(const Particles& p, const NeighborList& nb, const KernelCo
       const auto j = nb.index[k];
       const Vec2 rij = p.pos[j] - p.pos[i];
       const double r2 = rij.squaredNorm();
-      if (!(r2 < re2) || !pressureOf(j, pj)) continue;
+      if (!(r2 < re2) || !dummies.gradientPressure(p, i, j, pj)) continue;
       pmin = std::min(pmin, pj);
       near.push_back({rij, r2, nb.dist[k], pj});
     }

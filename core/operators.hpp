@@ -66,7 +66,34 @@ struct DummyPressure {
     const double v = p.pressure[i] + differenceFrom(p, i, j);
     return clip_negative ? std::max(0.0, v) : v;
   }
+  /// The pressure of any neighbour j in i's gradient: its own if it carries
+  /// pressure, a dummy's by the rule above; false for a dummy without the
+  /// Neumann rule, which does not enter.
+  bool gradientPressure(const Particles& p, std::size_t i, std::size_t j, double& pj) const {
+    if (carriesPressure(p.role[j])) {
+      pj = p.pressure[j];
+      return true;
+    }
+    if (!neumann) return false;
+    pj = pressureOf(p, i, j);
+    return true;
+  }
 };
+
+/// The part of a pair's momentum exchange that fluid-role particle i takes,
+/// m_j / (m_i + m_j) (equal volumes: by density); a kinematic partner (wall,
+/// hull) has infinite mass and i takes all of it. Collisions and the
+/// dynamic stabilisation share it.
+inline double pairShare(const Particles& p, std::size_t i, std::size_t j) {
+  return p.role[j] == Role::Fluid ? p.density[j] / (p.density[i] + p.density[j]) : 1.0;
+}
+
+/// The unit vector from i to j, r_ij = r_j - r_i at distance r. Coincident
+/// particles (r <= tiny) have no line of centres: they part along x, the
+/// lower id to the left, the same choice seen from either side.
+inline Vec2 lineOfCentres(const Particles& p, std::size_t i, std::size_t j, const Vec2& rij, double r, double tiny) {
+  return r > tiny ? Vec2(rij / r) : Vec2(p.id[i] < p.id[j] ? 1.0 : -1.0, 0.0);
+}
 
 /// Eq 5: n_i = sum_j w(|r_j - r_i|) with radius re_n, over all particles.
 void numberDensity(const Particles& p, const NeighborList& nb, const KernelConstants& kc,

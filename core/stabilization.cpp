@@ -33,12 +33,7 @@ void correctedPressureGradient(const Particles& p, const NeighborList& nb, const
       if (!(r < re) || r <= 0.0) continue;
       const auto j = nb.index[k];
       double pj;
-      if (carriesPressure(p.role[j]))
-        pj = p.pressure[j];
-      else if (dummies.neumann)
-        pj = dummies.pressureOf(p, i, j);
-      else
-        continue;
+      if (!dummies.gradientPressure(p, i, j, pj)) continue;
       const double w = weight(kc.type, r, re);
       if (w <= 0.0) continue;
       const Vec2 e = (p.pos[j] - p.pos[i]) / r;
@@ -78,15 +73,11 @@ std::size_t dynamicStabilization(Particles& p, const NeighborList& nb, double di
       const double r2 = rij.squaredNorm();
       if (!(r2 < d2)) continue;
       const double r = std::sqrt(r2);
-      // Coincident particles: part them along x, the lower id to the left
-      // (the collision model's choice, the same from either side).
-      const Vec2 e = r > 1e-9 * distance ? Vec2(rij / r) : Vec2(p.id[i] < p.id[j] ? 1.0 : -1.0, 0.0);
+      const Vec2 e = lineOfCentres(p, i, j, rij, r, 1e-9 * distance);
       const double separating = (p.vel[j] - p.vel[i]).dot(e);
       const double needed = (distance - r) / dt;
       if (separating >= needed) continue;
-      // Kinematic partners (walls, hulls) have infinite mass.
-      const double share = p.role[j] == Role::Fluid ? p.density[j] / (p.density[i] + p.density[j]) : 1.0;
-      du[i] -= share * (needed - separating) * e;
+      du[i] -= pairShare(p, i, j) * (needed - separating) * e;
       ++hits;
     }
   }
