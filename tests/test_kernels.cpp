@@ -28,6 +28,7 @@
 #include "core/kernel.hpp"
 #include "core/neighbors.hpp"
 #include "core/operators.hpp"
+#include "particle_support.hpp"
 
 using namespace mps2d;
 
@@ -64,12 +65,7 @@ Lattice lattice(int nx, int ny, const std::function<Role(int, int)>& role = null
   return L;
 }
 
-NeighborList neighbours(const Particles& p, double radius) {
-  CellGrid g;
-  NeighborList nb;
-  findNeighbors(p.pos, radius, g, nb);
-  return nb;
-}
+using mps2d::testing::neighbours;
 
 // ---------------------------------------------------------------------------
 // Minimum-pressure gradient (eq 4 with P_j - P_i replaced by P_j - P_min,
@@ -320,23 +316,11 @@ INSTANTIATE_TEST_SUITE_P(Kernels, VelocityDivergence, ::testing::Values(KernelTy
 // by mass (equal volumes: by density), so momentum is conserved. Tangential
 // velocity is untouched. Positions move by dt times the velocity change.
 
-struct Pair {
-  Particles p;
-  NeighborList nb;
-};
+using mps2d::testing::Pair;
 
 Pair pair(const Vec2& xi, const Vec2& vi, double rho_i, const Vec2& xj, const Vec2& vj, double rho_j,
           Role role_j = Role::Fluid) {
-  Pair q;
-  if (role_j != Role::Fluid) {
-    q.p.add(role_j == Role::Boundary ? Kind::Wall : Kind::Dummy, role_j, xj, vj, rho_j, 0);
-    q.p.add(Kind::Fluid, Role::Fluid, xi, vi, rho_i, -1);
-  } else {
-    q.p.add(Kind::Fluid, Role::Fluid, xi, vi, rho_i, -1);
-    q.p.add(Kind::Fluid, Role::Fluid, xj, vj, rho_j, -1);
-  }
-  q.nb = neighbours(q.p, 3.3 * kL0);
-  return q;
+  return mps2d::testing::pair(xi, vi, rho_i, xj, vj, rho_j, role_j, 3.3 * kL0);
 }
 
 CollisionSettings collisionSettings() {

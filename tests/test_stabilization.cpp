@@ -13,6 +13,7 @@
 #include "core/neighbors.hpp"
 #include "core/operators.hpp"
 #include "core/stabilization.hpp"
+#include "particle_support.hpp"
 
 using namespace mps2d;
 
@@ -21,12 +22,7 @@ namespace {
 constexpr double kL0 = 0.01;
 constexpr double kRho = 1000.0, kG = 9.81;
 
-NeighborList neighbours(const Particles& p, double radius) {
-  CellGrid g;
-  NeighborList nb;
-  findNeighbors(p.pos, radius, g, nb);
-  return nb;
-}
+using mps2d::testing::neighbours;
 
 /// A deterministic number in [-1, 1) (a 64-bit LCG): the jitter is the same
 /// on every machine.
@@ -56,6 +52,24 @@ Particles cloud(int nx, int ny, double amplitude, int dummy_rows = 0) {
   return p;
 }
 
+/// A linear field P = a.r + 5000 Pa, a = (3000, -2000) Pa/m, on a 16 x 16
+/// lattice jittered by up to 0.2 l0, with its list and kernel constants
+/// (linear kernel, re = 3.1 l0).
+struct LinearCloud {
+  Particles p;
+  KernelConstants kc;
+  NeighborList nb;
+  Vec2 a;
+};
+
+LinearCloud linearCloud() {
+  LinearCloud c{cloud(16, 16, 0.2), latticeConstants(KernelType::Linear, kL0, 3.1 * kL0, 3.1 * kL0), {},
+                Vec2(3000.0, -2000.0)};
+  c.nb = neighbours(c.p, 3.3 * kL0);
+  for (std::size_t i = 0; i < c.p.size(); ++i) c.p.pressure[i] = c.a.dot(c.p.pos[i]) + 5000.0;
+  return c;
+}
+
 }  // namespace
 
 // A linear field P = a.r + b on a lattice jittered by up to 0.2 l0: the
@@ -67,11 +81,7 @@ Particles cloud(int nx, int ny, double amplitude, int dummy_rows = 0) {
 // cent on such a cloud: a test that would pass for the uncorrected form
 // would not show the correction is there).
 TEST(CorrectedGradient, LinearFieldOnAJitteredCloudIsExact) {
-  auto p = cloud(16, 16, 0.2);
-  const auto kc = latticeConstants(KernelType::Linear, kL0, 3.1 * kL0, 3.1 * kL0);
-  const auto nb = neighbours(p, 3.3 * kL0);
-  const Vec2 a(3000.0, -2000.0);
-  for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] = a.dot(p.pos[i]) + 5000.0;
+  const auto [p, kc, nb, a] = linearCloud();
   std::vector<Vec2> corr, minimum;
   const DummyPressure none{false, Vec2(0, -kG)};
   correctedPressureGradient(p, nb, kc, Role::Fluid, none, 0.0, corr);
@@ -153,22 +163,9 @@ TEST(CorrectedGradient, DegenerateNeighbourhoodFallsBackToIsotropic) {
 }
 
 namespace {
-struct Pair {
-  Particles p;
-  NeighborList nb;
-};
-Pair pair(const Vec2& xi, const Vec2& vi, double rho_i, const Vec2& xj, const Vec2& vj, double rho_j,
-          Role role_j = Role::Fluid) {
-  Pair q;
-  if (role_j != Role::Fluid) {
-    q.p.add(role_j == Role::Boundary ? Kind::Wall : Kind::Dummy, role_j, xj, vj, rho_j, 0);
-    q.p.add(Kind::Fluid, Role::Fluid, xi, vi, rho_i, -1);
-  } else {
-    q.p.add(Kind::Fluid, Role::Fluid, xi, vi, rho_i, -1);
-    q.p.add(Kind::Fluid, Role::Fluid, xj, vj, rho_j, -1);
-  }
-  q.nb = neighbours(q.p, 3.3 * kL0);
-  return q;
+mps2d::testing::Pair pair(const Vec2& xi, const Vec2& vi, double rho_i, const Vec2& xj, const Vec2& vj, double rho_j,
+                          Role role_j = Role::Fluid) {
+  return mps2d::testing::pair(xi, vi, rho_i, xj, vj, rho_j, role_j, 3.3 * kL0);
 }
 }  // namespace
 
@@ -228,11 +225,7 @@ TEST(GradientForm, NamesRoundTripAndUnknownIsRefused) {
 // with a linear field, [corrected, weight 0.4] - [corrected, weight 0] must
 // equal 0.4 ([minimum form] - [plain eq 4]). Tolerance 1e-9 |a|.
 TEST(CorrectedGradient, MinimumWeightAddsThatShareOfTheMinimumFormsRepulsion) {
-  auto p = cloud(16, 16, 0.2);
-  const auto kc = latticeConstants(KernelType::Linear, kL0, 3.1 * kL0, 3.1 * kL0);
-  const auto nb = neighbours(p, 3.3 * kL0);
-  const Vec2 a(3000.0, -2000.0);
-  for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] = a.dot(p.pos[i]) + 5000.0;
+  const auto [p, kc, nb, a] = linearCloud();
   std::vector<Vec2> c0, c4, minimum, plain;
   const DummyPressure none{false, Vec2(0, -kG)};
   correctedPressureGradient(p, nb, kc, Role::Fluid, none, 0.0, c0);
