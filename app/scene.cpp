@@ -96,7 +96,7 @@ void declareSolver(po::options_description& d) {
                     "gradient = corrected: adds this times the repulsion the minimum form of eq 4 adds to the plain "
                     "one, (d/n0) (P_i - P_min) sum r w / r^2 (0: the corrected gradient alone, 1: all of it)");
   addOption<double>(d, "solver", "surface_depth", def.surface_depth, "l0",
-                    "free-surface particles (eq 13) carry rho |g| surface_depth l0 instead of 0: the surface's P = 0 "
+                    "free-surface particles (eq 13) carry rho |g| surface_depth l0 (rho their own) instead of 0: the surface's P = 0 "
                     "this far above their centres (a still lattice's top row is half a spacing below it)");
   addOption<double>(d, "solver", "dynamic_stabilization", def.dynamic_stabilization, "l0",
                     "pairs closer than this get the relative normal velocity that parts them to it in one step "

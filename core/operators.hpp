@@ -51,10 +51,14 @@ struct DummyPressure {
   bool neumann = true;
   Vec2 gravity{0.0, -9.81};
   bool clip_negative = false;
-  double surface_pressure = 0.0;  ///< the free surface's Dirichlet pressure (PressureSettings) [Pa]
+  double surface_head = 0.0;  ///< the free surface's Dirichlet pressure over density (PressureSettings) [m^2/s^2]
   bool dry(const Particles& p, std::size_t j) const {
     const auto b = p.boundary_of[j];
     return b >= 0 && p.free_surface[static_cast<std::size_t>(b)];
+  }
+  /// A dry dummy's pressure: that of the surface particle it stands behind.
+  double surfacePressure(const Particles& p, std::size_t j) const {
+    return surface_head * p.density[static_cast<std::size_t>(p.boundary_of[j])];
   }
   /// P_j - P_i for a wet dummy j (eq 9's known term; not clipped).
   double differenceFrom(const Particles& p, std::size_t i, std::size_t j) const {
@@ -62,7 +66,7 @@ struct DummyPressure {
   }
   /// P_j as particle i sees it (the gradient, eq 4).
   double pressureOf(const Particles& p, std::size_t i, std::size_t j) const {
-    if (dry(p, j)) return surface_pressure;  // as on the free surface
+    if (dry(p, j)) return surfacePressure(p, j);  // as on the free surface
     const double v = p.pressure[i] + differenceFrom(p, i, j);
     return clip_negative ? std::max(0.0, v) : v;
   }

@@ -116,7 +116,7 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
         if (dummy) {
           if (dummies.dry(p, j)) {
             diag += a;  // P_j the free surface's value
-            known += a * s.surface_pressure;
+            known += a * dummies.surfacePressure(p, j);
           } else {
             // a (P_i - P_j) with P_j - P_i known: moves to the right-hand side.
             known += a * dummies.differenceFrom(p, i, j);
@@ -127,7 +127,7 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
         if (row_of_[j] >= 0)
           row.emplace_back(static_cast<int>(row_of_[j]), -a);
         else
-          known += a * s.surface_pressure;
+          known += a * s.surface_head * p.density[j];
       }
       // An unknown with no neighbour at all would make A singular: pin it to 0.
       const bool pinned = diag <= 0.0;
@@ -184,7 +184,7 @@ PressureReport PressureSolver::solve(Particles& p, const PressureSettings& s) {
     rep.pattern_reused = r.pattern_reused;
   }
   for (std::size_t i = 0; i < p.size(); ++i)
-    p.pressure[i] = carriesPressure(p.role[i]) && p.free_surface[i] ? s.surface_pressure : 0.0;
+    p.pressure[i] = carriesPressure(p.role[i]) && p.free_surface[i] ? s.surface_head * p.density[i] : 0.0;
   for (std::size_t r = 0; r < M; ++r) {
     const double v = x_[static_cast<Eigen::Index>(r)];
     p.pressure[particle_of_row_[r]] = (s.clip_negative && v < 0.0) ? 0.0 : v;

@@ -80,12 +80,15 @@ struct PressureSettings {
   int amg_reuse_steps = 10;                 ///< cg_amg: steps one hierarchy serves at most
   double amg_rebuild_growth = 1.5;          ///< cg_amg: rebuild when iterations grow by this factor
   bool clip_negative = true;      ///< P < 0 -> 0 after the solve
-  /// Free-surface particles (eq 13) carry this Dirichlet value, not 0:
-  /// rho |g| delta l0, rho the water's, puts P = 0 a depth delta l0 above
-  /// their centres (solver.surface_depth; the Simulation sets it). One value
-  /// for every particle: a passive body's surface particles get the water's,
-  /// or the datum would step at the waterline [Pa].
-  double surface_pressure = 0.0;
+  /// Free-surface particles (eq 13) carry rho_i times this, not 0:
+  /// |g| delta l0 puts P = 0 a depth delta l0 above their centres, under
+  /// the weight of their own material (solver.surface_depth; the Simulation
+  /// sets it). Their own density, not the water's: a passive body's surface
+  /// particle stands delta l0 below the body's own surface, and the water's
+  /// value there overstates the body's pressure at every depth by
+  /// (rho - rho_b) |g| delta l0, which sinks the body by delta l0 (1 -
+  /// rho_b/rho) (docs/pressure.md, fifth round) [Pa per kg/m^3 = m^2/s^2].
+  double surface_head = 0.0;
 };
 
 struct PressureReport {

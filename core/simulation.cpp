@@ -25,12 +25,7 @@ class ScopedTimer {
 Simulation::Simulation(SimulationSettings s, Particles p)
     : s_(std::move(s)), p_(std::move(p)),
       kc_(latticeConstants(s_.kernel, s_.l0, s_.re_n * s_.l0, s_.re_lap * s_.l0)) {
-  if (s_.surface_depth > 0.0) {
-    double rho = 0.0;  // the water's: the first Kind::Fluid particle's (a scene has one water density)
-    for (std::size_t i = 0; i < p_.size() && rho == 0.0; ++i)
-      if (p_.kind[i] == Kind::Fluid) rho = p_.density[i];
-    s_.pressure.surface_pressure = rho * s_.gravity.norm() * s_.surface_depth * s_.l0;
-  }
+  s_.pressure.surface_head = s_.gravity.norm() * s_.surface_depth * s_.l0;
   refreshNeighbors();
 }
 

@@ -82,7 +82,7 @@ struct SimulationSettings {
   double gradient_minimum_weight = 0.0;  ///< corrected gradient: weight of the minimum form's repulsion (core/stabilization.hpp)
   double dynamic_stabilization = 0.0;  ///< d_DS of Tsuruta et al. (2013), in l0 (0: off)
   /// The free surface's P = 0 lies this far above the surface particles'
-  /// centres, in l0: they get rho |g| surface_depth l0, rho the water's
+  /// centres, in l0: they get rho |g| surface_depth l0, rho their own
   /// (0: eq 13 as written).
   double surface_depth = 0.0;
   PressureSettings pressure;
@@ -167,7 +167,7 @@ class Simulation {
   void checkHealth(StepReport& r, const EnergyBudget& before) const;
   double movingBoundaryWork(double dt) const;
   DummyPressure dummyPressure() const {
-    return {s_.neumann_dummies, s_.gravity, s_.clip_dummy_pressure, s_.pressure.surface_pressure};
+    return {s_.neumann_dummies, s_.gravity, s_.clip_dummy_pressure, s_.pressure.surface_head};
   }
 
   SimulationSettings s_;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "app/scene.hpp"
+#include "tests/test_support.hpp"
 
 using namespace mps2d;
 
@@ -377,4 +378,30 @@ TEST(PressureEquation, SurfaceDepthShiftsTheDatumAndNothingElse) {
   }
   EXPECT_GT(surface, 100u);
   EXPECT_GT(checked, 2000u);
+}
+
+// The same datum on a passively moving solid (data/bodies_test, density
+// 500 kg/m^3) in that water: each free-surface particle carries its own
+// material's rho |g| delta l0, the body's half the water's. The water's value
+// on the body's surface particles (the first version of the option) makes
+// the body's pressure at every depth (rho - rho_b) |g| delta l0 too high
+// against the water's, which sank the held barge's buoyancy 5 % short
+// under the corrected gradient (docs/pressure.md, fifth round). Exact to
+// round-off: the value is assigned, not solved.
+TEST(PressureEquation, SurfaceDepthCarriesEachMaterialsOwnWeight) {
+  const double g = 9.81, l0 = 0.01, delta = 0.5;
+  const std::string text = mps2d::testing::readBytes(dataPath("still_water.ini")) + "\n" +
+                           mps2d::testing::readBytes(dataPath("bodies_test/barge_passive_solid.ini"));
+  auto b = buildScene(parseScene(text, "still_water.ini + barge_passive_solid.ini", {"solver.surface_depth=0.5"}));
+  b.sim->step();
+  const auto& p = b.sim->particles();
+  std::size_t body = 0, water = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.free_surface[i] || p.role[i] == Role::Dummy) continue;
+    EXPECT_DOUBLE_EQ(p.pressure[i], p.density[i] * g * delta * l0) << kindName(p.kind[i]) << " particle " << p.id[i];
+    body += p.kind[i] == Kind::Body;
+    water += p.kind[i] == Kind::Fluid;
+  }
+  EXPECT_GT(body, 30u);  // the barge's dry top and sides
+  EXPECT_GT(water, 30u);
 }
