@@ -31,6 +31,11 @@ void PassiveSolidBody::endStep(BodyStepContext& ctx) {
   const double omega_fit = fit.spin / sum_q2;
   hydro_.force = m * ((fit.velocity - s0.velocity) / dt - ctx.gravity);
   hydro_.moment = I * (omega_fit - s0.angular_velocity) / dt;
+  double sum_u2 = 0.0;  // equal masses m / N (eq 18)
+  for (const std::size_t i : idx) sum_u2 += ctx.particles.vel[i].squaredNorm();
+  projection_loss_ = 0.5 * (m / static_cast<double>(idx.size()) * sum_u2 - m * fit.velocity.squaredNorm() -
+                            I * omega_fit * omega_fit) /
+                     dt;
 
   // 2. Constraints: a hinged body turns about the hinge only, omega =
   // sum (r_i - h) x u_i / sum |r_i - h|^2 (the latter on the rigid shape,
@@ -78,36 +83,43 @@ void PassiveSolidBody::endStep(BodyStepContext& ctx) {
 }
 
 std::vector<std::string> PassiveSolidBody::seriesColumns() const {
-  return rigidSeriesColumns(restraints_, constraints_.hinged());
+  auto c = rigidSeriesColumns(restraints_, constraints_.hinged());
+  c.emplace_back("projection_loss");
+  return c;
 }
 
 std::vector<std::string> PassiveSolidBody::seriesUnits() const {
-  return rigidSeriesUnits(restraints_, constraints_.hinged());
+  auto u = rigidSeriesUnits(restraints_, constraints_.hinged());
+  u.emplace_back("W/m");
+  return u;
 }
 
 void PassiveSolidBody::appendSeries(std::vector<double>& row) const {
   appendRigidSeries(row, body_.state(), hydro_, restraints_,
                     constraints_.hinged() ? std::optional<Vec2>(reaction_) : std::nullopt);
+  row.push_back(projection_loss_);
 }
 
 // State: the rigid body's (state, state0, filters), the last hydrodynamic
-// load and hinge reaction (the series reports them). Constraints and restraints hold only what
+// load, hinge reaction and projection loss (the series reports them). Constraints and restraints hold only what
 // the scene gives.
 void PassiveSolidBody::saveState(std::vector<double>& out) const {
   body_.saveState(out);
-  out.insert(out.end(), {hydro_.force.x(), hydro_.force.y(), hydro_.moment, reaction_.x(), reaction_.y()});
+  out.insert(out.end(),
+             {hydro_.force.x(), hydro_.force.y(), hydro_.moment, reaction_.x(), reaction_.y(), projection_loss_});
 }
 
 void PassiveSolidBody::restoreState(const std::vector<double>& in) {
-  if (in.size() != RigidBody::kStateSize + 5)
+  if (in.size() != RigidBody::kStateSize + 6)
     throw std::runtime_error("body '" + name_ + "' (passive_solid): checkpoint state has " +
                              std::to_string(in.size()) + " values, expected " +
-                             std::to_string(RigidBody::kStateSize + 5));
+                             std::to_string(RigidBody::kStateSize + 6));
   std::size_t at = 0;
   body_.restoreState(in, at);
   hydro_.force = Vec2(in[at], in[at + 1]);
   hydro_.moment = in[at + 2];
   reaction_ = Vec2(in[at + 3], in[at + 4]);
+  projection_loss_ = in[at + 5];
 }
 
 }  // namespace mps2d::bodies

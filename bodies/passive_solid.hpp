@@ -64,6 +64,14 @@ class PassiveSolidBody final : public FloatingBody {
   /// Force the hinge exerted on the body over the last step [N/m] (zero
   /// without a hinge).
   const Vec2& hingeReaction() const { return reaction_; }
+  /// Rate at which the projection of eqs 18-22 took kinetic energy from the
+  /// body's particles in the last step [W/m]: what the fluid step gave
+  /// their deformation, sum m_i |u_i|^2 / 2 - (m |T|^2 + I omega^2) / 2,
+  /// before constraints and restraints, over dt. The model's own
+  /// dissipation: the water pushes the particles apart and together, and
+  /// the averaging throws that motion away every step (series column
+  /// projection_loss; docs/pressure.md, fifth round).
+  double projectionLoss() const { return projection_loss_; }
 
  private:
   std::string name_;
@@ -72,6 +80,7 @@ class PassiveSolidBody final : public FloatingBody {
   Restraints restraints_;
   Load hydro_;
   Vec2 reaction_{0, 0};
+  double projection_loss_ = 0.0;
 };
 
 }  // namespace mps2d::bodies

@@ -214,6 +214,30 @@ TEST(PassiveSolid, EndStepKeepsRigidMotion) {
   }
 }
 
+// The energy the projection throws away (PassiveSolidBody::projectionLoss,
+// per second of the step): none for a rigid field; for a rigid field plus a
+// pure strain a (x', -y') about the centre (no mean, no spin on the
+// symmetric lattice), exactly the strain's energy, (m/N) a^2 sum |q|^2 / 2,
+// over dt (the cross terms sum to zero).
+TEST(PassiveSolid, ProjectionLossIsTheDeformationsEnergy) {
+  const double dt = 1e-3, a = 0.8;
+  for (const double strain : {0.0, a}) {
+    auto b = build(barge("passive_solid", "vx = 0.1\nvy = -0.05\nomega = 0.5\n"));
+    const auto& ps = dynamic_cast<const mb::PassiveSolidBody&>(*b->body);
+    const Vec2 c = ps.state().centre;
+    for (std::size_t i = 0; i < b->p.size(); ++i) {
+      const Vec2 q = b->p.pos[i] - c;
+      b->p.vel[i] += strain * Vec2(q.x(), -q.y());
+    }
+    stepBody(*b, Vec2::Zero(), 0.0, dt);
+    const double m = ps.body().mass(), n = static_cast<double>(ps.body().particles().size());
+    const double expected = 0.5 * (m / n) * strain * strain * ps.body().latticeSumQ2() / dt;  // [W/m]
+    EXPECT_NEAR(ps.projectionLoss(), expected, 1e-10 + 1e-9 * expected) << "strain " << strain;
+    if (strain > 0.0) EXPECT_GT(expected, 1.0);
+    EXPECT_NEAR(ps.state().angular_velocity, 0.5, 1e-12);  // the strain has no spin
+  }
+}
+
 // Hinged passive solid: the rotation about the hinge is kept, the centre
 // stays on its circle and moves with omega k x (c - h).
 TEST(PassiveSolid, EndStepAboutHinge) {
@@ -414,7 +438,7 @@ TEST(Registry, ParticleRolesAndPlacement) {
     std::vector<double> row;
     b->body->appendSeries(row);
     EXPECT_EQ(row.size(), b->body->seriesColumns().size());
-    EXPECT_EQ(b->body->seriesColumns().size(), 9u);
+    EXPECT_EQ(b->body->seriesColumns().size(), b == ps.get() ? 10u : 9u);  // the passive solid's projection_loss
   }
   auto moored = build(barge("equation_of_motion", "springs = 0.35 0 0 0 100 0.25\n"));
   std::vector<double> row;
@@ -836,7 +860,8 @@ TEST_P(EveryModel, MooringLineCatchesAFallingBodyAndGoesSlack) {
   auto b = build(base + line.str());
   auto free = build(base);
   const auto cols = b->body->seriesColumns();
-  ASSERT_EQ(cols.back(), "mooring1_T");
+  const bool passive = GetParam() == "passive_solid";  // its last column is projection_loss
+  ASSERT_EQ(cols[cols.size() - (passive ? 2 : 1)], "mooring1_T");
   const Vec2 g(0, -kG);
   double lowest = 1e9, highest_after = -1e9, worst_free = 0, worst_slack_T = 0;
   bool caught = false;
@@ -847,7 +872,7 @@ TEST_P(EveryModel, MooringLineCatchesAFallingBodyAndGoesSlack) {
     const double L = ay - (s.centre.y() + 0.05);
     std::vector<double> row;
     b->body->appendSeries(row);
-    const double T = row.back();
+    const double T = row[row.size() - (passive ? 2 : 1)];
     if (L <= L0) {
       worst_slack_T = std::max(worst_slack_T, std::abs(T));
       if (!caught) worst_free = std::max(worst_free, std::abs(s.centre.y() - free->body->state().centre.y()));
@@ -875,7 +900,7 @@ TEST_P(EveryModel, HingeReactionAtRestIsMinusWeight) {
   for (const char* hinge : {"hinge_x = 0.35\nhinge_y = 0.10\n", "hinge_x = 0.35\nhinge_y = 0.60\n"}) {
     auto b = build(barge(GetParam(), hinge));
     const auto cols = b->body->seriesColumns();
-    ASSERT_EQ(cols.size(), 11u);
+    ASSERT_EQ(cols.size(), GetParam() == "passive_solid" ? 12u : 11u);  // + projection_loss
     EXPECT_EQ(cols[9], "hinge_Fx");
     EXPECT_EQ(cols[10], "hinge_Fy");
     const double mg = 15.0 * kG;
@@ -939,10 +964,14 @@ TEST_P(EveryModel, HoldPicksHingeOrMoorings) {
   const std::string both =
       "hinge_x = 0.35\nhinge_y = 0.0\nmoorings = 0.1 0.0 -0.15 -0.05 1000 0.2; 0.6 0.0 0.15 -0.05 1000 0.2\n";
   auto cols = [&](const std::string& hold) { return build(barge(GetParam(), both + hold))->body->seriesColumns(); };
-  const std::vector<std::string> rigid{"x", "y", "theta", "vx", "vy", "omega", "Fx", "Fy", "Mz"};
+  const bool passive = GetParam() == "passive_solid";  // its last column: the projection's loss
+  const std::vector<std::string> rigid = passive ? std::vector<std::string>{"x", "y", "theta", "vx", "vy", "omega", "Fx",
+                                                                            "Fy", "Mz", "projection_loss"}
+                                                 : std::vector<std::string>{"x", "y", "theta", "vx", "vy", "omega", "Fx",
+                                                                            "Fy", "Mz"};
   auto with = [&](std::vector<std::string> extra) {
     auto c = rigid;
-    c.insert(c.end(), extra.begin(), extra.end());
+    c.insert(passive ? c.end() - 1 : c.end(), extra.begin(), extra.end());
     return c;
   };
   EXPECT_EQ(cols(""), with({"Rx", "Ry", "Rz", "hinge_Fx", "hinge_Fy", "mooring1_T", "mooring2_T"}));
@@ -1164,16 +1193,18 @@ TEST(WallContact, AutomaticStiffnessAndDamping) {
 TEST(WallContact, MadeFromTheBodysKeys) {
   auto cols = [](const Built& b) { return b.body->seriesColumns(); };
   auto with = build(barge("passive_solid"), {tankSolid()}, 1e-3);
-  EXPECT_EQ(cols(*with).size(), 11u);
+  EXPECT_EQ(cols(*with).size(), 12u);
   EXPECT_EQ(cols(*with)[9], "contact_Fx");
   EXPECT_EQ(cols(*with)[10], "contact_Fy");
+  EXPECT_EQ(cols(*with)[11], "projection_loss");
   std::vector<double> row;
   with->body->appendSeries(row);
-  EXPECT_EQ(row.size(), 11u);
+  EXPECT_EQ(row.size(), 12u);
   const auto units = with->body->seriesUnits();
-  ASSERT_EQ(units.size(), 11u);
+  ASSERT_EQ(units.size(), 12u);
   EXPECT_EQ(units[9], "N/m");
   EXPECT_EQ(units[10], "N/m");
+  EXPECT_EQ(units[11], "W/m");
   // The stiffness and damping used are among the body's properties (/bodies in the output file).
   const double m = 15.0, k = mb::automaticContactStiffness(m, 1e-3);
   double k_prop = -1, c_prop = -1;
@@ -1183,13 +1214,15 @@ TEST(WallContact, MadeFromTheBodysKeys) {
   }
   EXPECT_NEAR(k_prop, k, 1e-9 * k);
   EXPECT_NEAR(c_prop, mb::contactDamping(0.5, k, m), 1e-9 * c_prop);
-  EXPECT_EQ(cols(*build(barge("passive_solid", "wall_contact = false\n"), {tankSolid()}, 1e-3)).size(), 9u);
-  EXPECT_EQ(cols(*build(barge("passive_solid"))).size(), 9u);
+  // 10: the rigid columns and the passive solid's projection_loss.
+  EXPECT_EQ(cols(*build(barge("passive_solid", "wall_contact = false\n"), {tankSolid()}, 1e-3)).size(), 10u);
+  EXPECT_EQ(cols(*build(barge("passive_solid"))).size(), 10u);
   EXPECT_THROW(build(barge("passive_solid"), {tankSolid()}, 0.0), std::logic_error);
   EXPECT_NO_THROW(build(barge("passive_solid", "contact_stiffness = 100\n"), {tankSolid()}, 0.0));
-  // With springs: Rx Ry Rz are the spring's load, the contact columns come last.
+  // With springs: Rx Ry Rz are the spring's load, the contact columns come
+  // last but for the passive solid's own.
   const auto sc = cols(*build(barge("passive_solid", "springs = 0.35 0 0 0 100 0.25\n"), {tankSolid()}, 1e-3));
-  ASSERT_EQ(sc.size(), 14u);
+  ASSERT_EQ(sc.size(), 15u);
   EXPECT_EQ(sc[9], "Rx");
   EXPECT_EQ(sc[13], "contact_Fy");
 }
