@@ -15,7 +15,8 @@
 //   tank      the oscillating tank (data/oscillating_tank.ini) with both body
 //             models: RMS difference of their roll over t in [2, end] s as a
 //             fraction of the passive solid's roll amplitude (compare_bodies'
-//             figures).
+//             figures), and the passive solid's mean projection loss over
+//             the same window (its series column projection_loss).
 // A scheme is a named set of scene overrides ("solver.key=value", ...); the
 // built-in ones are listed by --list, others are given as NAME:key=value,...
 // Each run's HDF5/XDMF/CSV goes to OUT/SCHEME/CASE/, the table to
@@ -272,6 +273,7 @@ std::string caseSlosh(const Scheme& sc, const Options& o, Row& r) {
 std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
   std::map<std::string, analysis::Series> roll;
   std::map<std::string, RunSummary> sum;
+  analysis::Series loss;  // the passive solid's projection loss [W/m]
   std::string fail;
   for (const std::string model : {"passive_solid", "equation_of_motion"}) {
     // A scheme's body keys are the equation-of-motion hull force's
@@ -280,10 +282,22 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
     const auto d = readScene(source("data/oscillating_tank.ini"),
                              withCommon(sc, o, {"body.barge.model=" + model, "time.end_time=" + std::to_string(o.tank_duration)}, eom));
     auto& y = roll[model];
+    // The passive solid's projection_loss column (bodies/passive_solid.hpp):
+    // the energy its rigid projection takes each step, the model's own
+    // damping (docs/pressure.md, fifth round).
+    std::vector<double> row;
     sum[model] = run(d, fs::path(o.out) / sc.name / ("tank_" + model), sc.name + " tank " + model,
                      [&](const Simulation& sim, const StepReport& st) {
+                       const auto& body = *sim.bodies().front();
                        y.t.push_back(st.time);
-                       y.y.push_back(sim.bodies().front()->state().angle);
+                       y.y.push_back(body.state().angle);
+                       if (eom) return;
+                       const auto cols = body.seriesColumns();
+                       const auto at = std::find(cols.begin(), cols.end(), "projection_loss") - cols.begin();
+                       row.clear();
+                       body.appendSeries(row);
+                       loss.t.push_back(st.time);
+                       loss.y.push_back(row.at(static_cast<std::size_t>(at)));
                      });
     if (!sum[model].completed) fail += (fail.empty() ? "" : "; ") + failureOf(sum[model], "tank " + model);
     if (!sum[model].completed && !r.count("tank_failed_at_s")) noteFailure(sum[model], "tank", r);
@@ -304,6 +318,11 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
     r["tank_rms_difference_deg"] = rms * deg;
     r["tank_rms_difference_percent"] = 100.0 * rms / amp;
     r["tank_window_end_s"] = t_end;
+    double sum_loss = 0.0;
+    std::size_t n_loss = 0;
+    for (std::size_t k = 0; k < loss.t.size(); ++k)
+      if (loss.t[k] > t_from && loss.t[k] <= t_end) sum_loss += loss.y[k], ++n_loss;
+    if (n_loss > 0) r["tank_projection_loss_w_per_m"] = sum_loss / static_cast<double>(n_loss);
   }
   r["tank_ms_per_step"] = 0.5 * (msPerStep(sum["passive_solid"]) + msPerStep(sum["equation_of_motion"]));
   return fail;
@@ -319,7 +338,7 @@ const std::vector<std::string> kColumns = {
     "held_settled_std_percent", "held_settled_max_dev_percent", "held_ms_per_step", "slosh_period_s",
     "slosh_linear_period_s", "slosh_damping_ratio", "slosh_amplitude_m", "slosh_ratio_6_periods", "slosh_ms_per_step",
     "tank_roll_amplitude_passive_deg", "tank_roll_amplitude_eom_deg", "tank_rms_difference_deg",
-    "tank_rms_difference_percent", "tank_window_end_s", "tank_ms_per_step", "dambreak_failed_at_s",
+    "tank_rms_difference_percent", "tank_projection_loss_w_per_m", "tank_window_end_s", "tank_ms_per_step", "dambreak_failed_at_s",
     "held_failed_at_s", "slosh_failed_at_s", "tank_failed_at_s"};
 
 std::string num(const Row& r, const std::string& k, int digits) {
@@ -351,10 +370,12 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
         "(2.5-97.5 %: 2.56-4.46). Held: the goal is a standard deviation of at most 1 % of the weight and a mean "
         "within 0.5 %, over t in (1, 3] s; settled: over (3, 7] s, after the water has settled from its lattice "
         "start. Sloshing: the goal is a damping ratio of at most 0.005 and the period within 2 % of linear "
-        "theory. Tank: the goal is an RMS roll difference of at most 10 % of the amplitude.\n\n";
+        "theory. Tank: the goal is an RMS roll difference of at most 10 % of the amplitude; the passive "
+        "projection loss is the mean power its rigid projection (eqs 18-22) takes from its particles, the model's "
+        "own damping.\n\n";
   md << "| scheme | peak P* (t*) | arrival t* | level P* | below 0.02 | held Fy mean/W | held std / max dev | "
-        "settled mean/W, std / max dev | slosh T / T_lin | slosh zeta | slosh ratio 6 T | tank amplitude P / EoM | tank rms diff | ms/step D/H/S/T |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "settled mean/W, std / max dev | slosh T / T_lin | slosh zeta | slosh ratio 6 T | tank amplitude P / EoM | tank rms diff | passive projection loss | ms/step D/H/S/T |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < schemes.size(); ++i) {
     const Row& r = rows[i];
     // A failed case's first cell says when (its other cells are what the run
@@ -371,7 +392,8 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
        << num(r, "slosh_linear_period_s", 3) << " s | " << num(r, "slosh_damping_ratio", 4) << " | "
        << num(r, "slosh_ratio_6_periods", 3) << " | " << mark("tank", num(r, "tank_roll_amplitude_passive_deg", 1)) << " / "
        << num(r, "tank_roll_amplitude_eom_deg", 1) << " deg | " << num(r, "tank_rms_difference_deg", 2) << " deg ("
-       << num(r, "tank_rms_difference_percent", 1) << " %) | " << num(r, "dambreak_ms_per_step", 1) << " / "
+       << num(r, "tank_rms_difference_percent", 1) << " %) | " << num(r, "tank_projection_loss_w_per_m", 3)
+       << " W/m | " << num(r, "dambreak_ms_per_step", 1) << " / "
        << num(r, "held_ms_per_step", 1) << " / " << num(r, "slosh_ms_per_step", 1) << " / "
        << num(r, "tank_ms_per_step", 1) << " |\n";
   }
