@@ -233,7 +233,9 @@ TEST(PassiveSolid, ProjectionLossIsTheDeformationsEnergy) {
     const double m = ps.body().mass(), n = static_cast<double>(ps.body().particles().size());
     const double expected = 0.5 * (m / n) * strain * strain * ps.body().latticeSumQ2() / dt;  // [W/m]
     EXPECT_NEAR(ps.projectionLoss(), expected, 1e-10 + 1e-9 * expected) << "strain " << strain;
-    if (strain > 0.0) EXPECT_GT(expected, 1.0);
+    if (strain > 0.0) {
+      EXPECT_GT(expected, 1.0);
+    }
     EXPECT_NEAR(ps.state().angular_velocity, 0.5, 1e-12);  // the strain has no spin
   }
 }
