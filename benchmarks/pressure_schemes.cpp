@@ -42,6 +42,7 @@
 #include "benchmarks/cli.hpp"
 #include "benchmarks/pressure_analysis.hpp"
 #include "benchmarks/roll_analysis.hpp"
+#include "bodies/passive_solid.hpp"
 #include "core/wave_gauges.hpp"
 
 namespace po = boost::program_options;
@@ -282,22 +283,18 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
     const auto d = readScene(source("data/oscillating_tank.ini"),
                              withCommon(sc, o, {"body.barge.model=" + model, "time.end_time=" + std::to_string(o.tank_duration)}, eom));
     auto& y = roll[model];
-    // The passive solid's projection_loss column (bodies/passive_solid.hpp):
-    // the energy its rigid projection takes each step, the model's own
-    // damping (docs/pressure.md, fifth round).
-    std::vector<double> row;
+    // The passive solid's projection loss (bodies/passive_solid.hpp): the
+    // energy its rigid projection takes each step, the model's own damping
+    // (docs/pressure.md, fifth round).
     sum[model] = run(d, fs::path(o.out) / sc.name / ("tank_" + model), sc.name + " tank " + model,
                      [&](const Simulation& sim, const StepReport& st) {
                        const auto& body = *sim.bodies().front();
                        y.t.push_back(st.time);
                        y.y.push_back(body.state().angle);
-                       if (eom) return;
-                       const auto cols = body.seriesColumns();
-                       const auto at = std::find(cols.begin(), cols.end(), "projection_loss") - cols.begin();
-                       row.clear();
-                       body.appendSeries(row);
-                       loss.t.push_back(st.time);
-                       loss.y.push_back(row.at(static_cast<std::size_t>(at)));
+                       if (const auto* ps = dynamic_cast<const bodies::PassiveSolidBody*>(&body)) {
+                         loss.t.push_back(st.time);
+                         loss.y.push_back(ps->projectionLoss());
+                       }
                      });
     if (!sum[model].completed) fail += (fail.empty() ? "" : "; ") + failureOf(sum[model], "tank " + model);
     if (!sum[model].completed && !r.count("tank_failed_at_s")) noteFailure(sum[model], "tank", r);
@@ -318,11 +315,8 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
     r["tank_rms_difference_deg"] = rms * deg;
     r["tank_rms_difference_percent"] = 100.0 * rms / amp;
     r["tank_window_end_s"] = t_end;
-    double sum_loss = 0.0;
-    std::size_t n_loss = 0;
-    for (std::size_t k = 0; k < loss.t.size(); ++k)
-      if (loss.t[k] > t_from && loss.t[k] <= t_end) sum_loss += loss.y[k], ++n_loss;
-    if (n_loss > 0) r["tank_projection_loss_w_per_m"] = sum_loss / static_cast<double>(n_loss);
+    const auto w = analysis::windowStats(loss, t_from, t_end, 0.0);
+    if (w.samples > 0) r["tank_projection_loss_w_per_m"] = w.mean;
   }
   r["tank_ms_per_step"] = 0.5 * (msPerStep(sum["passive_solid"]) + msPerStep(sum["equation_of_motion"]));
   return fail;

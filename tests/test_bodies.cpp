@@ -967,10 +967,8 @@ TEST_P(EveryModel, HoldPicksHingeOrMoorings) {
       "hinge_x = 0.35\nhinge_y = 0.0\nmoorings = 0.1 0.0 -0.15 -0.05 1000 0.2; 0.6 0.0 0.15 -0.05 1000 0.2\n";
   auto cols = [&](const std::string& hold) { return build(barge(GetParam(), both + hold))->body->seriesColumns(); };
   const bool passive = GetParam() == "passive_solid";  // its last column: the projection's loss
-  const std::vector<std::string> rigid = passive ? std::vector<std::string>{"x", "y", "theta", "vx", "vy", "omega", "Fx",
-                                                                            "Fy", "Mz", "projection_loss"}
-                                                 : std::vector<std::string>{"x", "y", "theta", "vx", "vy", "omega", "Fx",
-                                                                            "Fy", "Mz"};
+  std::vector<std::string> rigid{"x", "y", "theta", "vx", "vy", "omega", "Fx", "Fy", "Mz"};
+  if (passive) rigid.emplace_back("projection_loss");
   auto with = [&](std::vector<std::string> extra) {
     auto c = rigid;
     c.insert(passive ? c.end() - 1 : c.end(), extra.begin(), extra.end());
