@@ -124,18 +124,27 @@ void findNeighbors(const std::vector<Vec2>& pos, double radius, CellGrid& grid, 
   std::vector<std::size_t> first(bufs.size(), n);
 #pragma omp parallel
   {
+    // The buffers are moved into locals on each thread's own stack for the
+    // loop: the vector objects of bufs lie side by side in one cache line,
+    // and every push_back writes its vector's end pointer, so appending
+    // through bufs[t] itself made the two threads fight over that line
+    // (2 threads took twice the CPU of 1 in this loop).
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    auto& mine = bufs[t];
-    auto& mine_dist = dbufs[t];
+    std::vector<std::uint32_t> mine = std::move(bufs[t]);
+    std::vector<double> mine_dist = std::move(dbufs[t]);
     mine.clear();
     mine_dist.clear();
-#pragma omp for schedule(static)
+    std::size_t my_first = n;
+#pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
-      if (first[t] == n) first[t] = i;
+      if (my_first == n) my_first = i;
       const std::size_t before = mine.size();
       visit(i, mine, mine_dist);
       out.offset[i + 1] = mine.size() - before;
     }
+    first[t] = my_first;
+    bufs[t] = std::move(mine);
+    dbufs[t] = std::move(mine_dist);
   }
   std::partial_sum(out.offset.begin(), out.offset.end(), out.offset.begin());
   out.index.resize(out.offset[n]);

@@ -1,5 +1,6 @@
 // Analytic tests of the MPS operators (seed eqs 3-7) on a regular lattice.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -208,6 +209,42 @@ TEST(Neighbors, CellListMatchesBruteForceOnRandomClouds) {
         ASSERT_NEAR(b.dist[k], (pos[b.index[k]] - pos[i]).norm(), 1e-15) << "particle " << i << " entry " << k;
     }
   }
+}
+
+// The search appends rows in per-thread buffers and copies the blocks into
+// place (core/neighbors.cpp): the list must be the same, entry for entry, at
+// any thread count, including more threads than the loop has work for, and
+// with the same CellGrid reused across thread counts (its buffers persist).
+TEST(Neighbors, SameListAtEveryThreadCount) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec2> pos(3000);
+  for (auto& x : pos) x = Vec2(2.0 * u(rng), u(rng));
+  const int threads_before = omp_get_max_threads();
+  CellGrid g;
+  NeighborList one;
+  omp_set_num_threads(1);
+  findNeighbors(pos, 0.04, g, one);
+  ASSERT_GT(one.pairs(), 5 * pos.size());  // about 7.5 neighbours each
+  for (const int t : {2, 3, 8, 1, 2}) {
+    omp_set_num_threads(t);
+    NeighborList many;
+    findNeighbors(pos, 0.04, g, many);
+    EXPECT_EQ(many.offset, one.offset) << t << " threads";
+    EXPECT_EQ(many.index, one.index) << t << " threads";
+    EXPECT_EQ(many.dist, one.dist) << t << " threads";
+  }
+  // Fewer particles than threads: some threads get no rows.
+  const std::vector<Vec2> few(pos.begin(), pos.begin() + 5);
+  NeighborList a, b;
+  omp_set_num_threads(1);
+  findNeighbors(few, 2.5, g, a);
+  omp_set_num_threads(8);
+  findNeighbors(few, 2.5, g, b);
+  EXPECT_EQ(a.offset, b.offset);
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.pairs(), 20u);
+  omp_set_num_threads(threads_before);
 }
 
 TEST(Neighbors, OperatorsRefuseAListWithoutDistances) {
