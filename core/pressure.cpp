@@ -136,7 +136,15 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
       const bool pinned = diag <= 0.0;
       if (pinned) diag = 1.0;
       row.emplace_back(static_cast<int>(r), diag);
-      std::sort(row.begin(), row.end());
+      // Insertion sort by column: the search lists a particle's neighbours
+      // cell by cell and the fluid is kept in cell order (Simulation's
+      // reordering), so a row is nearly sorted and this is close to one pass.
+      for (std::size_t a = 1; a < row.size(); ++a) {
+        const auto e = row[a];
+        std::size_t b = a;
+        for (; b > 0 && row[b - 1].first > e.first; --b) row[b] = row[b - 1];
+        row[b] = e;
+      }
       std::size_t at = cap[r];
       for (const auto& [col, v] : row) {
         col_tmp_[at] = col;
