@@ -42,6 +42,7 @@
 
 #include "app/scene.hpp"
 #include "benchmarks/cli.hpp"
+#include "benchmarks/machine_ceilings.hpp"
 #include "benchmarks/pressure_analysis.hpp"
 #include "app/wait_policy.hpp"
 
@@ -54,6 +55,7 @@ struct Sample {
   long cg_iterations = 0;
   PhaseTimes phases;  ///< of the timed steps only
   double setup = 0;   ///< preconditioner set-up / factorisation, inside phases.cg
+  std::size_t matrix_rows = 0, matrix_nonzeros = 0;  ///< the last step's pressure matrix
 };
 
 struct Row {
@@ -92,6 +94,8 @@ Sample runOnce(const SceneDescription& d, int warmup, int steps, std::size_t& pa
   s.wall = omp_get_wtime() - w0;
   s.cpu = cpuSeconds() - c0;
   s.sim_time = sim.time() - t0;
+  s.matrix_rows = static_cast<std::size_t>(sim.pressureSolver().matrix().rows());
+  s.matrix_nonzeros = static_cast<std::size_t>(sim.pressureSolver().matrix().nonZeros());
   const PhaseTimes& p1 = sim.phaseTimes();
   s.phases = {p1.neighbors - p0.neighbors, p1.assembly - p0.assembly, p1.cg - p0.cg, p1.other - p0.other};
   return s;
@@ -102,6 +106,10 @@ struct Summary {
   double share[4];  ///< neighbours, assembly, CG, rest (= wall - the other three) of the median run [%]
   double setup_share;  ///< set-up part of CG% [%]
 };
+
+// The bytes one product y = A x moves at least: each nonzero's value and
+// column (12 bytes), each row's offset, x_i gathered once and y_i written.
+double spmvBytes(const Sample& s) { return 12.0 * double(s.matrix_nonzeros) + 20.0 * double(s.matrix_rows); }
 
 Summary summarise(const Row& r) {
   std::vector<double> wall, sim, cpu, cg;
@@ -333,6 +341,39 @@ double peakRssMiB() {
 
 }  // namespace
 
+// --ceilings: the machine's triad bandwidth on a working set of one pressure
+// matrix and its fork-join cost, at each thread count; then, per run, the
+// CG time per step (set-up excluded) against the bound, one
+// matrix-vector product per iteration at that bandwidth.
+void printCeilings(const std::vector<Row>& rows) {
+  std::printf("\nmachine ceilings (--ceilings; medians of 5 rounds of a triad a = b + s c, 24 bytes an element):\n");
+  std::printf("%-22s %3s %10s %10s %12s %14s %12s %8s\n", "scene", "thr", "matrix MB", "triad GB/s", "fork-join us",
+              "CG ms/step", "bound ms/st", "CG/bound");
+  std::vector<std::pair<std::pair<std::string, int>, double>> measured;  // (scene, threads) -> GB/s
+  for (const auto& r : rows) {
+    if (r.samples.empty() || r.samples.back().matrix_nonzeros == 0) continue;  // the baseline's runs: no matrix
+    const Sample& last = r.samples.back();
+    const double bytes = spmvBytes(last);
+    omp_set_num_threads(r.threads);
+    double gbs = 0.0;
+    for (const auto& [key, v] : measured)
+      if (key.first == r.scene && key.second == r.threads) gbs = v;
+    if (gbs == 0.0) {
+      gbs = mps2d::bench::triadBandwidth(static_cast<std::size_t>(bytes));
+      measured.push_back({{r.scene, r.threads}, gbs});
+    }
+    const double fj = mps2d::bench::forkJoinMicroseconds();
+    std::vector<double> cg_ms, bound_ms;
+    for (const auto& s : r.samples) {
+      cg_ms.push_back((s.phases.cg - s.setup) / r.steps * 1e3);
+      bound_ms.push_back(double(s.cg_iterations) / r.steps * spmvBytes(s) / (gbs * 1e9) * 1e3);
+    }
+    const double cg = median(cg_ms), bound = median(bound_ms);
+    std::printf("%-22s %3d %10.2f %10.1f %12.1f %14.2f %12.3f %8.1f\n", r.scene.c_str(), r.threads, bytes / 1e6, gbs, fj,
+                cg, bound, bound > 0.0 ? cg / bound : 0.0);
+  }
+}
+
 int main(int argc, char** argv) {
   mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
   namespace po = boost::program_options;
@@ -342,6 +383,7 @@ int main(int argc, char** argv) {
   int steps = 200, repeats = 3, warmup = 0;
   double dt = 0.0;
   std::string csv, baseline, baseline_dir;
+  bool ceilings = false;
   po::options_description desc(
       "bench_fluid: times the MPS fluid step of dam-break scenes at several OpenMP thread counts\n"
       "(each run builds the scene afresh, untimed; then --warmup untimed steps and --steps timed ones)");
@@ -368,7 +410,11 @@ int main(int argc, char** argv) {
       "baseline-dir", po::value(&baseline_dir),
       "where to build the baseline (default: a folder named after the commit in the temporary directory; "
       "a folder that already holds the binary is reused)")(
-      "csv", po::value(&csv), "also write the table to this CSV file");
+      "csv", po::value(&csv), "also write the table to this CSV file")(
+      "ceilings", po::bool_switch(&ceilings),
+      "also measure the machine's ceilings at each thread count (triad bandwidth on a working set the size of "
+      "the pressure matrix, the cost of a fork-join) and set each run's pressure solve against one sparse "
+      "matrix-vector product per CG iteration at that bandwidth");
   po::variables_map vm;
   if (const auto stop = mps2d::bench::parseOptions("bench_fluid", argc, argv, desc, vm)) return *stop;
   try {
@@ -498,6 +544,7 @@ int main(int argc, char** argv) {
   printTable(std::cout, rows, false);
   printFits(rows);
   printBaselineRatios(rows);
+  if (ceilings) printCeilings(rows);
   std::size_t most = 0;
   for (const auto& r : rows) most = std::max(most, r.particles);
   std::printf("\n# peak resident memory of this process %.1f MiB (%.2f kB per particle of the largest scene)\n",
