@@ -349,20 +349,18 @@ void printCeilings(const std::vector<Row>& rows) {
   std::printf("\nmachine ceilings (--ceilings; medians of 5 rounds of a triad a = b + s c, 24 bytes an element):\n");
   std::printf("%-22s %3s %10s %10s %12s %14s %12s %8s\n", "scene", "thr", "matrix MB", "triad GB/s", "fork-join us",
               "CG ms/step", "bound ms/st", "CG/bound");
-  std::vector<std::pair<std::pair<std::string, int>, double>> measured;  // (scene, threads) -> GB/s
+  // Each measured once: the bandwidth per (scene, threads), since the
+  // working set is the scene's matrix; the fork-join per thread count.
+  std::map<std::pair<std::string, int>, double> bandwidth;
+  std::map<int, double> fork_join;
   for (const auto& r : rows) {
     if (r.samples.empty() || r.samples.back().matrix_nonzeros == 0) continue;  // the baseline's runs: no matrix
-    const Sample& last = r.samples.back();
-    const double bytes = spmvBytes(last);
+    const double bytes = spmvBytes(r.samples.back());
     omp_set_num_threads(r.threads);
-    double gbs = 0.0;
-    for (const auto& [key, v] : measured)
-      if (key.first == r.scene && key.second == r.threads) gbs = v;
-    if (gbs == 0.0) {
-      gbs = mps2d::bench::triadBandwidth(static_cast<std::size_t>(bytes));
-      measured.push_back({{r.scene, r.threads}, gbs});
-    }
-    const double fj = mps2d::bench::forkJoinMicroseconds();
+    const auto key = std::make_pair(r.scene, r.threads);
+    if (!bandwidth.count(key)) bandwidth[key] = mps2d::bench::triadBandwidth(static_cast<std::size_t>(bytes));
+    if (!fork_join.count(r.threads)) fork_join[r.threads] = mps2d::bench::forkJoinMicroseconds();
+    const double gbs = bandwidth[key], fj = fork_join[r.threads];
     std::vector<double> cg_ms, bound_ms;
     for (const auto& s : r.samples) {
       cg_ms.push_back((s.phases.cg - s.setup) / r.steps * 1e3);

@@ -5,15 +5,11 @@
 #include <algorithm>
 #include <vector>
 
+#include "benchmarks/pressure_analysis.hpp"
+
 namespace mps2d::bench {
 
-namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-}  // namespace
+using analysis::median;
 
 double triadBandwidth(std::size_t bytes, int rounds) {
   const std::size_t n = std::max<std::size_t>(1024, bytes / 24);
