@@ -178,4 +178,12 @@ WindowStats windowStats(const Series& s, double t0, double t1, double reference)
   return w;
 }
 
+Series lowPass(const Series& s, double tau) {
+  if (!(tau > 0.0)) throw std::invalid_argument("lowPass: the time constant must be > 0");
+  Series z = s;
+  for (std::size_t i = 1; i < s.y.size(); ++i)
+    z.y[i] = z.y[i - 1] + (1.0 - std::exp(-(s.t[i] - s.t[i - 1]) / tau)) * (s.y[i] - z.y[i - 1]);
+  return z;
+}
+
 }  // namespace mps2d::analysis

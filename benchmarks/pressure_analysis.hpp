@@ -68,4 +68,11 @@ struct WindowStats {
 };
 WindowStats windowStats(const Series& s, double t0, double t1, double reference);
 
+/// First-order low-pass of time constant tau > 0, dz/dt = (y - z) / tau,
+/// exact for a y that is constant over each step (z_i = z_{i-1} + (1 -
+/// exp(-dt/tau)) (y_i - z_{i-1}), z_0 = y_0). It attenuates a frequency f by
+/// 1 / sqrt(1 + (2 pi f tau)^2) and lags it by atan(2 pi f tau). Applied to a
+/// recorded series after the run, it changes nothing the body felt.
+Series lowPass(const Series& s, double tau);
+
 }  // namespace mps2d::analysis

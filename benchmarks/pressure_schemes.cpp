@@ -244,6 +244,14 @@ std::string caseDambreak(const Scheme& sc, const Options& o, Row& r) {
 // equation-of-motion model (eqs 16-17) must carry the weight, quietly.
 // The issue's window is (1, 3] s; the settled one runs from 3 s to the end.
 constexpr double kHeldSettledFrom = 3.0, kHeldEnd = 7.0;
+// The issue allows a time filter on the force if its time constant and its
+// effect on phase are reported. Most of the corrected gradient's settled
+// noise is above 200 Hz, step-to-step jitter (docs/pressure.md, eighth
+// round); a first-order low-pass of 2 ms, computed on the recorded series
+// after the run, takes it out and lags the barge's 0.70 s roll by 1.0 deg.
+// The run itself is not filtered (body.NAME.force_filter is the filter
+// inside the coupling).
+constexpr double kHeldLowPass = 0.002;
 
 std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   const std::string text = readFile(source("data/still_water.ini")) + "\n" +
@@ -280,6 +288,9 @@ std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   r["held_settled_mean_over_weight"] = ws.mean / weight;
   r["held_settled_std_percent"] = 100.0 * ws.std / weight;
   r["held_settled_max_dev_percent"] = 100.0 * ws.max_dev / weight;
+  const analysis::Series lp = analysis::lowPass(fy, kHeldLowPass);
+  r["held_lowpass_std_percent"] = 100.0 * analysis::windowStats(lp, 1.0, 3.0, weight).std / weight;
+  r["held_settled_lowpass_std_percent"] = 100.0 * analysis::windowStats(lp, kHeldSettledFrom, kHeldEnd, weight).std / weight;
   r["held_ms_per_step"] = msPerStep(s);
   noteFailure(s, "held", r);
   return failureOf(s, "held");
@@ -374,7 +385,8 @@ const std::vector<std::string> kColumns = {
     "impact_peak", "impact_peak_min", "impact_peak_max", "impact_peak_own_dt", "impact_runs", "impact_window_peak",
     "impact_window_peak_min", "impact_window_peak_max", "impact_impulse", "impact_t_peak", "impact_arrival", "impact_level", "impact_low_percent", "dambreak_ms_per_step",
     "held_mean_over_weight", "held_std_percent", "held_max_dev_percent", "held_settled_mean_over_weight",
-    "held_settled_std_percent", "held_settled_max_dev_percent", "held_ms_per_step", "slosh_period_s",
+    "held_settled_std_percent", "held_settled_max_dev_percent", "held_lowpass_std_percent",
+    "held_settled_lowpass_std_percent", "held_ms_per_step", "slosh_period_s",
     "slosh_linear_period_s", "slosh_damping_ratio", "slosh_amplitude_m", "slosh_ratio_6_periods", "slosh_ms_per_step",
     "tank_roll_amplitude_passive_deg", "tank_roll_amplitude_eom_deg", "tank_rms_difference_deg",
     "tank_rms_difference_percent", "tank_projection_loss_w_per_m", "tank_window_end_s", "tank_ms_per_step", "dambreak_failed_at_s",
@@ -410,7 +422,8 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
         "spread over +-5 % (the peak: median [smallest-largest], the peak at the scene's own step after "
         "\"own\"; below 0.02: the largest share). Held: the goal is a standard deviation of at most 1 % of the weight and a mean "
         "within 0.5 %, over t in (1, 3] s; settled: over (3, 7] s, after the water has settled from its lattice "
-        "start. Sloshing: the goal is a damping ratio of at most 0.005 and the period within 2 % of linear "
+        "start; \"lp\": the standard deviation after a first-order low-pass of 2 ms on the recorded force (it "
+        "lags the barge's 0.70 s roll by 1.0 deg; the run is not filtered). Sloshing: the goal is a damping ratio of at most 0.005 and the period within 2 % of linear "
         "theory. Tank: the goal is an RMS roll difference of at most 10 % of the amplitude; the passive "
         "projection loss is the mean power its rigid projection (eqs 18-22) takes from its particles, the model's "
         "own damping.\n\n";
@@ -425,8 +438,8 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
                   e.peak, analysis::kImpactWindow, analysis::kImpactWindow, e.window_peak, analysis::kImpulseSpan, e.impulse);
     md << b;
   }
-  md << "| scheme | peak P* (t*) | window peak | impulse | arrival t* | level P* | below 0.02 | held Fy mean/W | held std / max dev | "
-        "settled mean/W, std / max dev | slosh T / T_lin | slosh zeta | slosh ratio 6 T | tank amplitude P / EoM | tank rms diff | passive projection loss | ms/step D/H/S/T |\n";
+  md << "| scheme | peak P* (t*) | window peak | impulse | arrival t* | level P* | below 0.02 | held Fy mean/W | held std / max dev, lp | "
+        "settled mean/W, std / max dev, lp | slosh T / T_lin | slosh zeta | slosh ratio 6 T | tank amplitude P / EoM | tank rms diff | passive projection loss | ms/step D/H/S/T |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < schemes.size(); ++i) {
     const Row& r = rows[i];
@@ -441,8 +454,9 @@ void writeTable(const std::vector<Scheme>& schemes, const std::vector<Row>& rows
        << "-" << num(r, "impact_window_peak_max", 2) << "] | " << num(r, "impact_impulse", 3) << " | "
        << num(r, "impact_arrival", 3) << " | " << num(r, "impact_level", 3) << " | " << num(r, "impact_low_percent", 1)
        << " % | " << mark("held", num(r, "held_mean_over_weight", 4)) << " | " << num(r, "held_std_percent", 2) << " / "
-       << num(r, "held_max_dev_percent", 1) << " % | " << num(r, "held_settled_mean_over_weight", 4) << ", "
-       << num(r, "held_settled_std_percent", 2) << " / " << num(r, "held_settled_max_dev_percent", 1) << " % | "
+       << num(r, "held_max_dev_percent", 1) << " %, " << num(r, "held_lowpass_std_percent", 2) << " | "
+       << num(r, "held_settled_mean_over_weight", 4) << ", " << num(r, "held_settled_std_percent", 2) << " / "
+       << num(r, "held_settled_max_dev_percent", 1) << " %, " << num(r, "held_settled_lowpass_std_percent", 2) << " | "
        << mark("slosh", num(r, "slosh_period_s", 3)) << " / "
        << num(r, "slosh_linear_period_s", 3) << " s | " << num(r, "slosh_damping_ratio", 4) << " | "
        << num(r, "slosh_ratio_6_periods", 3) << " | " << mark("tank", num(r, "tank_roll_amplitude_passive_deg", 1)) << " / "

@@ -142,3 +142,38 @@ TEST(PressureAnalysis, WindowStatsAreTimeWeighted) {
   const WindowStats empty = windowStats(s, 5.0, 6.0, 0.0);  // no sample in the window
   EXPECT_TRUE(std::isnan(empty.mean) && std::isnan(empty.std) && std::isnan(empty.max_dev));
 }
+
+TEST(PressureAnalysis, LowPassIsAFirstOrderFilter) {
+  // Reference: the first-order system dz/dt = (y - z) / tau. A unit step
+  // reaches 1 - exp(-t / tau), whatever the steps; a sine of frequency f
+  // settles to amplitude 1 / sqrt(1 + (2 pi f tau)^2), lagging by
+  // atan(2 pi f tau).
+  const double tau = 0.002;
+  Series step;
+  step.t = {0.0};
+  step.y = {0.0};
+  for (double t = 0.0007; t < 0.02; t += (step.t.size() % 2 ? 0.0003 : 0.0007)) step.t.push_back(t), step.y.push_back(1.0);
+  const Series z = lowPass(step, tau);
+  for (std::size_t i = 1; i < z.t.size(); ++i) EXPECT_NEAR(z.y[i], 1.0 - std::exp(-z.t[i] / tau), 1e-12);
+  for (const double f : {20.0, 250.0}) {
+    Series s;
+    const double dt = 1e-5;
+    for (int i = 0; i <= 40000; ++i) s.t.push_back(i * dt), s.y.push_back(std::sin(2 * M_PI * f * i * dt));
+    const Series zs = lowPass(s, tau);
+    const double w = 2 * M_PI * f * tau;
+    // Over the last 0.1 s (the transient has decayed by exp(-150)): the
+    // settled amplitude, as rms * sqrt(2), and the phase, from the product
+    // with sin and cos.
+    double ss = 0, sc = 0, sz = 0;
+    int n = 0;
+    for (std::size_t i = 30000; i < zs.t.size(); ++i, ++n) {
+      ss += zs.y[i] * std::sin(2 * M_PI * f * zs.t[i]);
+      sc += zs.y[i] * std::cos(2 * M_PI * f * zs.t[i]);
+      sz += zs.y[i] * zs.y[i];
+    }
+    EXPECT_NEAR(std::sqrt(2 * sz / n), 1.0 / std::sqrt(1 + w * w), 2e-3) << f << " Hz";
+    // Holding y_i over the step that ends at t_i leads by half a step, pi f dt.
+    EXPECT_NEAR(std::atan2(-sc, ss), std::atan(w) - M_PI * f * dt, 2e-4) << f << " Hz";
+  }
+  EXPECT_THROW(lowPass(step, 0.0), std::invalid_argument);
+}
