@@ -14,7 +14,11 @@ A low-pass here is computed after the run: it changes nothing the body felt.
 `body.NAME.force_filter` is the same filter inside the coupling.
 
 Usage: held_force_spectrum.py SERIES.csv [SERIES.csv ...] [--tau 0.001,0.002,0.005]
-Needs numpy (Debian's python3-numpy: run with /usr/bin/python3).
+                              [--labels a,b,...] [--png FILE]
+--png also plots each series' spectrum over the settled window: the share of
+Fy's variance per octave, in % of the weight squared, against frequency.
+Needs numpy, and matplotlib for --png (Debian's python3-numpy and
+python3-matplotlib: run with /usr/bin/python3).
 """
 import argparse
 import math
@@ -49,7 +53,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("series", nargs="+")
     ap.add_argument("--tau", default="0.001,0.002,0.005", help="low-pass time constants [s], comma-separated")
+    ap.add_argument("--labels", default="", help="names for the series in the table and plot, comma-separated")
+    ap.add_argument("--png", default="", help="also plot the settled spectra to this file")
     a = ap.parse_args()
+    labels = [x for x in a.labels.split(",") if x] or a.series
+    if len(labels) != len(a.series):
+        ap.error("--labels: %d names for %d series" % (len(labels), len(a.series)))
     taus = [float(x) for x in a.tau.split(",") if x]
     head = "| series | window | mean / W | std % | " + " | ".join(
         "%g-%s Hz" % (lo, "" if math.isinf(hi) else "%g" % hi) for lo, hi in BANDS) + " | " + " | ".join(
@@ -57,7 +66,8 @@ def main():
         for tau in taus) + " |"
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
-    for path in a.series:
+    spectra = []
+    for path, label in zip(a.series, labels):
         d = np.genfromtxt(path, delimiter=",", names=True)
         t, fy = d["time"], d["barge_Fy"]
         filtered = [low_pass(t, fy, tau) for tau in taus]
@@ -66,10 +76,53 @@ def main():
             if m.sum() < 16:
                 continue
             shares = band_shares(t[m], fy[m])
-            cells = [path, "(%g, %g] s" % (lo, hi), "%.4f" % (fy[m].mean() / WEIGHT), "%.2f" % (100 * fy[m].std() / WEIGHT)]
+            cells = [label, "(%g, %g] s" % (lo, hi), "%.4f" % (fy[m].mean() / WEIGHT), "%.2f" % (100 * fy[m].std() / WEIGHT)]
             cells += ["%.0f %%" % (100 * s) for s in shares]
             cells += ["%.2f" % (100 * z[m].std() / WEIGHT) for z in filtered]
             print("| " + " | ".join(cells) + " |")
+            if (lo, hi) == WINDOWS[-1]:
+                spectra.append((label, octave_spectrum(t[m], fy[m])))
+    if a.png:
+        plot(spectra, a.png)
+
+
+def octave_spectrum(t, y):
+    """Fy's variance per octave band, in (% of the weight)^2, at the bands' centres."""
+    y = (y - y.mean()) / WEIGHT * 100.0
+    dt = float(np.median(np.diff(t)))
+    win = np.hanning(len(y))
+    p = np.abs(np.fft.rfft(y * win)) ** 2
+    f = np.fft.rfftfreq(len(y), dt)
+    p *= y.var() / p[1:].sum()  # scaled so the bands add up to the variance
+    edges = 0.25 * 2.0 ** np.arange(0, 12)
+    centres, power = [], []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        sel = (f >= lo) & (f < hi)
+        if sel.any():
+            centres.append(math.sqrt(lo * hi))
+            power.append(p[sel].sum())
+    return np.array(centres), np.array(power)
+
+
+def plot(spectra, png):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for label, (f, p) in spectra:
+        ax.loglog(f, p, marker="o", label=label)
+    ax.axvline(1.0 / (2 * math.pi * 0.002), color="0.5", ls="--", lw=1)
+    ax.text(1.0 / (2 * math.pi * 0.002) * 1.1, ax.get_ylim()[0] * 3, "2-ms low-pass corner", color="0.4", fontsize=8)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("variance of Fy per octave [(% of weight)^2]")
+    ax.set_title("Held barge, settled window (3, 7] s, l0 = 0.01 m, dt = 1 ms")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    print("wrote " + png)
 
 
 if __name__ == "__main__":
