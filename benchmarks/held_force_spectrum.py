@@ -29,6 +29,7 @@ WEIGHT = 500.0 * 0.3 * 0.1 * 9.81  # rho_b B H g of the section-3.1 barge [N/m]
 WINDOWS = [(1.0, 3.0), (3.0, 7.0)]  # the issue's window; the settled one
 BANDS = [(0, 2), (2, 10), (10, 50), (50, 200), (200, math.inf)]
 ROLL_PERIOD = 0.70
+REPORTED_TAU = 0.002  # pressure_schemes' held "lp" cells (kHeldLowPass there)
 
 
 def low_pass(t, y, tau):
@@ -40,11 +41,17 @@ def low_pass(t, y, tau):
     return z
 
 
-def band_shares(t, y):
+def periodogram(t, y):
+    """Hann-windowed periodogram of y about its mean, scaled so that its bins
+    above zero frequency add up to y's variance; and the bins' frequencies."""
     y = y - y.mean()
-    dt = float(np.median(np.diff(t)))
     p = np.abs(np.fft.rfft(y * np.hanning(len(y)))) ** 2
-    f = np.fft.rfftfreq(len(y), dt)
+    f = np.fft.rfftfreq(len(y), float(np.median(np.diff(t))))
+    return f, p * (y.var() / p[1:].sum())
+
+
+def band_shares(t, y):
+    f, p = periodogram(t, y)
     total = p[1:].sum()
     return [p[(f >= a) & (f < b) & (f > 0)].sum() / total for a, b in BANDS]
 
@@ -88,12 +95,7 @@ def main():
 
 def octave_spectrum(t, y):
     """Fy's variance per octave band, in (% of the weight)^2, at the bands' centres."""
-    y = (y - y.mean()) / WEIGHT * 100.0
-    dt = float(np.median(np.diff(t)))
-    win = np.hanning(len(y))
-    p = np.abs(np.fft.rfft(y * win)) ** 2
-    f = np.fft.rfftfreq(len(y), dt)
-    p *= y.var() / p[1:].sum()  # scaled so the bands add up to the variance
+    f, p = periodogram(t, y / WEIGHT * 100.0)
     edges = 0.25 * 2.0 ** np.arange(0, 12)
     centres, power = [], []
     for lo, hi in zip(edges[:-1], edges[1:]):
@@ -113,8 +115,9 @@ def plot(spectra, png):
     fig, ax = plt.subplots(figsize=(7, 4))
     for label, (f, p) in spectra:
         ax.loglog(f, p, marker="o", label=label)
-    ax.axvline(1.0 / (2 * math.pi * 0.002), color="0.5", ls="--", lw=1)
-    ax.text(1.0 / (2 * math.pi * 0.002) * 1.1, ax.get_ylim()[0] * 3, "2-ms low-pass corner", color="0.4", fontsize=8)
+    corner = 1.0 / (2 * math.pi * REPORTED_TAU)
+    ax.axvline(corner, color="0.5", ls="--", lw=1)
+    ax.text(corner * 1.1, ax.get_ylim()[0] * 3, "%g-ms low-pass corner" % (1e3 * REPORTED_TAU), color="0.4", fontsize=8)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("variance of Fy per octave [(% of weight)^2]")
     ax.set_title("Held barge, settled window (3, 7] s, l0 = 0.01 m, dt = 1 ms")
