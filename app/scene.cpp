@@ -116,6 +116,9 @@ void declareSolver(po::options_description& d) {
                   "are not shifted");
   addOption<double>(d, "solver", "shifting_coefficient", def.shifting.coefficient, "",
                     "C of the shift C u_max dt sum (rbar/r)^2 n_ij (Xu et al.: 0.01-0.1)");
+  addOption<bool>(d, "solver", "shifting_surface_band", def.shifting.surface_band, "",
+                  "shift the fluid particles with a free-surface neighbour too (their sum points up, toward the "
+                  "surface, and lifts them into it); false: only deeper particles are shifted");
   addOption<double>(d, "solver", "collision_overlap", def.collision.overlap, "l0",
                     "pairs closer than this are moved apart to it, positions only (0: off); parts particles the "
                     "velocity rule cannot, lying on top of each other with the same velocity");
@@ -390,6 +393,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   s.collision.restitution = getInRange<double>(vm, src, "solver", "collision_restitution", 0.0, 1.0);
   s.shifting.enabled = getOption<bool>(vm, "solver", "shifting");
   s.shifting.coefficient = getInRange<double>(vm, src, "solver", "shifting_coefficient", 0.0, 1.0);
+  s.shifting.surface_band = getOption<bool>(vm, "solver", "shifting_surface_band");
   s.collision.overlap = getInRange<double>(vm, src, "solver", "collision_overlap", 0.0, 1.0);
   s.reorder_interval = getInRange<int>(vm, src, "solver", "reorder_interval", 0, 1000000000);
   s.neighbor_skin = getInRange<double>(vm, src, "solver", "neighbor_skin", 0.0, 2.0);

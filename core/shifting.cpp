@@ -27,6 +27,7 @@ double shiftParticles(Particles& p, const NeighborList& nb, const KernelConstant
     Vec2 sum = Vec2::Zero();
     double rsum = 0.0;
     int count = 0;
+    bool by_surface = false;
     Eigen::Matrix2d grad = Eigen::Matrix2d::Zero();  // grad(u)_ab = d u_b / d x_a, eq 4 without the minimum
     for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
       const auto j = nb.index[k];
@@ -37,9 +38,10 @@ double shiftParticles(Particles& p, const NeighborList& nb, const KernelConstant
       rsum += r;
       ++count;
       sum += d / (r2 * r);  // (1/r^2) n_ij; rbar^2 is taken out of the sum
+      by_surface = by_surface || (p.kind[j] == Kind::Fluid && p.free_surface[j]);
       grad += (-d) * (p.vel[j] - p.vel[i]).transpose() * (w / r2);
     }
-    if (count == 0) continue;
+    if (count == 0 || (by_surface && !s.surface_band)) continue;
     const double rbar = rsum / count;
     const Vec2 dr = s.coefficient * alpha * rbar * rbar * sum;
     shift[i] = dr;

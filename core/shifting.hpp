@@ -15,7 +15,13 @@
 // MPS solves it anew each step).
 //
 // A free-surface particle (eq 13) has no neighbours outside the fluid, so
-// the sum pushes it out of the water; it is not shifted at all. (Keeping
+// the sum pushes it out of the water; it is not shifted at all. The layer
+// below it (fluid particles with a free-surface neighbour within re_n) misses
+// part of its neighbours too, so there the sum points up, toward the
+// surface, and step after step lifts that layer into the unshifted surface
+// row, raising the water's level and the pressure beneath (the dam break's
+// wall pressure after the impact, docs/pressure.md, ninth round).
+// `surface_band = false` leaves that layer unshifted as well. (Keeping
 // only the part along the surface, as Lind, Xu, Stansby & Rogers 2012,
 // J. Comput. Phys. 231, 1499, do with a normal from the concentration
 // gradient, leaves nothing of this sum: its direction is that normal. With
@@ -37,6 +43,7 @@ namespace mps2d {
 struct ShiftingSettings {
   bool enabled = false;
   double coefficient = 0.04;  ///< C of Xu et al. (2009) [-]
+  bool surface_band = true;   ///< shift the particles with a free-surface neighbour
 };
 
 /// Moves the Kind::Fluid particles off the free surface (not passively

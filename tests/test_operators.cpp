@@ -321,6 +321,16 @@ double shiftOnce(Particles& p, const NeighborList& nb, const KernelConstants& kc
   return shiftParticles(p, nb, kc, on, dt, dr);
 }
 
+/// Neighbours within re_n, number density and the eq 13 flags (beta 0.97).
+void flagFreeSurface(Particles& p, const KernelConstants& kc, NeighborList& nb) {
+  CellGrid g;
+  findNeighbors(p.pos, kc.re_n, g, nb);
+  std::vector<double> nd;
+  numberDensity(p, nb, kc, nd);
+  p.number_density = nd;
+  markFreeSurface(p, nb, kc, 0.97, 0.0);
+}
+
 double interiorDensitySpread(const Particles& p, const KernelConstants& kc, double l0, int nx, int ny) {
   CellGrid g;
   NeighborList nb;
@@ -402,13 +412,8 @@ TEST(Shifting, FreeSurfaceParticlesAreNotShifted) {
   const int nx = 30, ny = 12;
   auto p = jitteredBox(nx, ny, l0, 5, true);
   const auto kc = latticeConstants(KernelType::Linear, l0, 3.1 * l0, 3.1 * l0);
-  CellGrid g;
   NeighborList nb;
-  findNeighbors(p.pos, kc.re_n, g, nb);
-  std::vector<double> nd;
-  numberDensity(p, nb, kc, nd);
-  p.number_density = nd;
-  markFreeSurface(p, nb, kc, 0.97, 0.0);
+  flagFreeSurface(p, kc, nb);
   std::vector<Vec2> dr;
   shiftOnce(p, nb, kc, 2e-3, dr);
   int top = 0, below = 0;
@@ -452,4 +457,59 @@ TEST(Shifting, VelocityFollowsTheShiftByTaylor) {
   }
   EXPECT_GT(change, 0.0);
   EXPECT_LT(err, 0.3 * change);
+}
+
+TEST(Shifting, SurfaceBandIsLiftedTowardTheSurfaceOrLeftAlone) {
+  // A still lattice under a flat surface (the top row, flagged by eq 13),
+  // moving at a uniform 0.5 m/s. Inside, the sum vanishes by symmetry
+  // (RegularLatticeInteriorStaysPutAndOffByDefault). The particles with a
+  // free-surface neighbour (the band) miss the neighbours above the surface,
+  // so their sum points straight up: the full shift lifts them toward the
+  // surface, every step, on an ordered lattice too (the band is a row wider
+  // than the layer that misses neighbours, whose sum is zero as inside).
+  // surface_band = false:
+  // the band is not shifted; deeper particles get the same shift either way.
+  const double l0 = 0.01;
+  const int nx = 30, ny = 12;
+  auto p = box(nx, ny, l0);
+  for (auto& v : p.vel) v = Vec2(0.5, 0.0);
+  const auto kc = latticeConstants(KernelType::Linear, l0, 3.1 * l0, 3.1 * l0);
+  NeighborList nb;
+  flagFreeSurface(p, kc, nb);
+  std::vector<char> band(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
+      const auto j = nb.index[k];
+      if (p.kind[i] == Kind::Fluid && !p.free_surface[i] && p.kind[j] == Kind::Fluid && p.free_surface[j] &&
+          (p.pos[i] - p.pos[j]).norm() < kc.re_n)
+        band[i] = 1;
+    }
+  auto shiftWith = [&](bool surface_band) {
+    auto q = p;
+    ShiftingSettings s;
+    s.enabled = true;
+    s.surface_band = surface_band;
+    std::vector<Vec2> dr;
+    shiftParticles(q, nb, kc, s, 2e-3, dr);
+    return dr;
+  };
+  const auto full = shiftWith(true), without = shiftWith(false);
+  int n_band = 0, n_lifted = 0, n_deep = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double x = p.pos[i].x() / l0;
+    if (p.kind[i] != Kind::Fluid || p.free_surface[i] || x < 4 || x > nx - 5) continue;
+    if (band[i]) {
+      EXPECT_GT(full[i].y(), -1e-12 * l0) << "band particle at y = " << p.pos[i].y() / l0 << " l0";
+      EXPECT_LT(std::abs(full[i].x()), 1e-12 * l0);
+      n_lifted += full[i].y() > 1e-3 * l0;
+      EXPECT_EQ(without[i], Vec2::Zero());
+      ++n_band;
+    } else {
+      EXPECT_EQ(without[i], full[i]);
+      ++n_deep;
+    }
+  }
+  EXPECT_GT(n_lifted, 15);  // at least the row under the flagged surface, x in [4, nx - 5]
+  EXPECT_GT(n_band, n_lifted);
+  EXPECT_GT(n_deep, 30);
 }
