@@ -119,6 +119,9 @@ void declareSolver(po::options_description& d) {
   addOption<bool>(d, "solver", "shifting_surface_band", def.shifting.surface_band, "",
                   "shift the fluid particles with a free-surface neighbour too (their sum points up, toward the "
                   "surface, and lifts them into it); false: only deeper particles are shifted");
+  addOption<bool>(d, "solver", "shifting_local_speed", def.shifting.local_speed, "",
+                  "scale each particle's shift by its own speed |u_i| dt (Lind et al. 2012) instead of the "
+                  "largest fluid speed u_max dt (Xu et al. 2009)");
   addOption<double>(d, "solver", "collision_overlap", def.collision.overlap, "l0",
                     "pairs closer than this are moved apart to it, positions only (0: off); parts particles the "
                     "velocity rule cannot, lying on top of each other with the same velocity");
@@ -394,6 +397,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   s.shifting.enabled = getOption<bool>(vm, "solver", "shifting");
   s.shifting.coefficient = getInRange<double>(vm, src, "solver", "shifting_coefficient", 0.0, 1.0);
   s.shifting.surface_band = getOption<bool>(vm, "solver", "shifting_surface_band");
+  s.shifting.local_speed = getOption<bool>(vm, "solver", "shifting_local_speed");
   s.collision.overlap = getInRange<double>(vm, src, "solver", "collision_overlap", 0.0, 1.0);
   s.reorder_interval = getInRange<int>(vm, src, "solver", "reorder_interval", 0, 1000000000);
   s.neighbor_skin = getInRange<double>(vm, src, "solver", "neighbor_skin", 0.0, 2.0);

@@ -15,7 +15,7 @@ double shiftParticles(Particles& p, const NeighborList& nb, const KernelConstant
   double umax = 0.0;
   for (std::size_t i = 0; i < N; ++i)
     if (p.role[i] == Role::Fluid) umax = std::max(umax, p.vel[i].norm());
-  const double alpha = umax * dt;
+  const double alpha = umax * dt;  // Xu et al.'s, for every particle; the cap of the local one
   if (!(alpha > 0.0)) return 0.0;
   const double re2 = kc.re_n * kc.re_n;
   // Displacements and velocity corrections from the same (unshifted)
@@ -43,7 +43,8 @@ double shiftParticles(Particles& p, const NeighborList& nb, const KernelConstant
     }
     if (count == 0 || (by_surface && !s.surface_band)) continue;
     const double rbar = rsum / count;
-    const Vec2 dr = s.coefficient * alpha * rbar * rbar * sum;
+    const double alpha_i = s.local_speed ? p.vel[i].norm() * dt : alpha;
+    const Vec2 dr = s.coefficient * alpha_i * rbar * rbar * sum;
     shift[i] = dr;
     du[i] = (kDim / kc.n0) * grad.transpose() * dr;  // (dr . grad) u
   }

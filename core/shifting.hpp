@@ -8,7 +8,8 @@
 //    dr_i = C alpha sum_j (rbar_i / r_ij)^2 n_ij,   n_ij = (r_i - r_j)/r_ij,
 //
 // over its neighbours within re_n (every role: walls and hulls push too),
-// alpha = u_max dt (the largest fluid speed of the step), rbar_i the mean
+// alpha = u_max dt (the largest fluid speed of the step; or the particle's
+// own |u_i| dt with local_speed), rbar_i the mean
 // distance to those neighbours, C a small coefficient (Xu et al.: 0.01-0.1,
 // 0.04 in their runs). The particle's velocity follows by the first-order
 // Taylor step u_i += (dr_i . grad) u_i (their eq 21; the pressure needs none,
@@ -44,6 +45,10 @@ struct ShiftingSettings {
   bool enabled = false;
   double coefficient = 0.04;  ///< C of Xu et al. (2009) [-]
   bool surface_band = true;   ///< shift the particles with a free-surface neighbour
+  /// alpha_i = |u_i| dt, the particle's own speed (Lind, Xu, Stansby & Rogers
+  /// 2012, eq 14: D = A h |u_i| dt), instead of Xu's u_max dt for all: water
+  /// at rest beside a fast jet is then left alone.
+  bool local_speed = false;
 };
 
 /// Moves the Kind::Fluid particles off the free surface (not passively

@@ -513,3 +513,42 @@ TEST(Shifting, SurfaceBandIsLiftedTowardTheSurfaceOrLeftAlone) {
   EXPECT_GT(n_band, n_lifted);
   EXPECT_GT(n_deep, 30);
 }
+
+TEST(Shifting, LocalSpeedLeavesWaterAtRestAlone) {
+  // solver.shifting_local_speed (Lind et al. 2012's D ~ |u_i| dt): on the
+  // jittered cloud with its left half at rest and its right half at the
+  // fastest speed, the resting particles are not shifted and the moving
+  // ones get Xu's u_max dt shift exactly (their |u_i| is u_max).
+  const double l0 = 0.01;
+  const int nx = 24, ny = 24;
+  auto p = jitteredBox(nx, ny, l0, 7, false);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::Fluid && p.pos[i].x() < 0.5 * nx * l0) p.vel[i] = Vec2::Zero();
+  const auto kc = latticeConstants(KernelType::Linear, l0, 3.1 * l0, 3.1 * l0);
+  CellGrid g;
+  NeighborList nb;
+  findNeighbors(p.pos, kc.re_n, g, nb);
+  auto shiftWith = [&](bool local) {
+    auto q = p;
+    ShiftingSettings s;
+    s.enabled = true;
+    s.local_speed = local;
+    std::vector<Vec2> dr;
+    shiftParticles(q, nb, kc, s, 2e-3, dr);
+    return dr;
+  };
+  const auto global = shiftWith(false), local = shiftWith(true);
+  int resting = 0, moving = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::Fluid) continue;
+    if (p.vel[i] == Vec2::Zero()) {
+      EXPECT_EQ(local[i], Vec2::Zero());
+      resting += global[i].norm() > 0.0;  // Xu's shift moves them
+    } else {
+      EXPECT_EQ(local[i], global[i]);
+      ++moving;
+    }
+  }
+  EXPECT_GT(resting, 100);
+  EXPECT_GT(moving, 100);
+}
