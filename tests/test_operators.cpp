@@ -321,6 +321,14 @@ double shiftOnce(Particles& p, const NeighborList& nb, const KernelConstants& kc
   return shiftParticles(p, nb, kc, on, dt, dr);
 }
 
+/// dr of one shift of a copy of `p` with `s` switched on (dt = 2e-3 s).
+std::vector<Vec2> shiftedCopy(Particles p, const NeighborList& nb, const KernelConstants& kc, ShiftingSettings s) {
+  s.enabled = true;
+  std::vector<Vec2> dr;
+  shiftParticles(p, nb, kc, s, 2e-3, dr);
+  return dr;
+}
+
 /// Neighbours within re_n, number density and the eq 13 flags (beta 0.97).
 void flagFreeSurface(Particles& p, const KernelConstants& kc, NeighborList& nb) {
   CellGrid g;
@@ -484,16 +492,9 @@ TEST(Shifting, SurfaceBandIsLiftedTowardTheSurfaceOrLeftAlone) {
           (p.pos[i] - p.pos[j]).norm() < kc.re_n)
         band[i] = 1;
     }
-  auto shiftWith = [&](bool surface_band) {
-    auto q = p;
-    ShiftingSettings s;
-    s.enabled = true;
-    s.surface_band = surface_band;
-    std::vector<Vec2> dr;
-    shiftParticles(q, nb, kc, s, 2e-3, dr);
-    return dr;
-  };
-  const auto full = shiftWith(true), without = shiftWith(false);
+  ShiftingSettings without_band;
+  without_band.surface_band = false;
+  const auto full = shiftedCopy(p, nb, kc, ShiftingSettings{}), without = shiftedCopy(p, nb, kc, without_band);
   int n_band = 0, n_lifted = 0, n_deep = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double x = p.pos[i].x() / l0;
@@ -528,16 +529,9 @@ TEST(Shifting, LocalSpeedLeavesWaterAtRestAlone) {
   CellGrid g;
   NeighborList nb;
   findNeighbors(p.pos, kc.re_n, g, nb);
-  auto shiftWith = [&](bool local) {
-    auto q = p;
-    ShiftingSettings s;
-    s.enabled = true;
-    s.local_speed = local;
-    std::vector<Vec2> dr;
-    shiftParticles(q, nb, kc, s, 2e-3, dr);
-    return dr;
-  };
-  const auto global = shiftWith(false), local = shiftWith(true);
+  ShiftingSettings local_speed;
+  local_speed.local_speed = true;
+  const auto global = shiftedCopy(p, nb, kc, ShiftingSettings{}), local = shiftedCopy(p, nb, kc, local_speed);
   int resting = 0, moving = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != Kind::Fluid) continue;
