@@ -15,7 +15,7 @@ double shiftParticles(Particles& p, const NeighborList& nb, const KernelConstant
   double umax = 0.0;
   for (std::size_t i = 0; i < N; ++i)
     if (p.role[i] == Role::Fluid) umax = std::max(umax, p.vel[i].norm());
-  const double alpha = umax * dt;  // Xu et al.'s, for every particle; the cap of the local one
+  const double alpha = umax * dt;  // Xu et al.'s, for every particle (local_speed: the largest alpha_i)
   if (!(alpha > 0.0)) return 0.0;
   const double re2 = kc.re_n * kc.re_n;
   // Displacements and velocity corrections from the same (unshifted)

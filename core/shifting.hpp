@@ -46,7 +46,7 @@ struct ShiftingSettings {
   double coefficient = 0.04;  ///< C of Xu et al. (2009) [-]
   bool surface_band = true;   ///< shift the particles with a free-surface neighbour
   /// alpha_i = |u_i| dt, the particle's own speed (Lind, Xu, Stansby & Rogers
-  /// 2012, eq 14: D = A h |u_i| dt), instead of Xu's u_max dt for all: water
+  /// 2012: their diffusion coefficient D = A h |u_i| dt), instead of Xu's u_max dt for all: water
   /// at rest beside a fast jet is then left alone.
   bool local_speed = false;
 };
