@@ -63,42 +63,34 @@ std::vector<double> referenceTimes() {
   return times;
 }
 
-// The front with `overrides` against the one with `reference_overrides`, 0.5 %
-// at every tabulated time.
-void compareFronts(const std::string& scene, const std::vector<std::string>& reference_overrides,
-                   const std::vector<std::string>& overrides, const std::string& label) {
-  const auto times = referenceTimes();
-  ASSERT_GE(times.size(), 12u);
-  long it_ref = 0, steps_ref = 0, it = 0, steps = 0;
-  const auto ref = frontAtReferenceTimes(scene, reference_overrides, times, it_ref, steps_ref);
-  const auto z = frontAtReferenceTimes(scene, overrides, times, it, steps);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < times.size(); ++k) {
-    const double d = z[k] / ref[k] - 1.0;
-    worst = std::max(worst, std::abs(d));
-    EXPECT_LT(std::abs(d), 0.005) << scene << ", " << label << " at T = " << times[k] << ": Z = " << z[k]
-                                  << " against " << ref[k];
-  }
-  std::printf("  %s, %-12s: largest front difference %.3f %% (%ld steps, %ld CG iterations; reference %ld, %ld)\n",
-              scene.c_str(), label.c_str(), 100.0 * worst, steps, it, steps_ref, it_ref);
-}
-
-void compareSolvers(const std::string& scene) {
-  for (const std::string name : {"cg_amg", "cholmod"})
-    compareFronts(scene, {"solver.linear_solver=cg_jacobi"}, {"solver.linear_solver=" + name}, name);
-}
-
-// The largest |Z/Z_ref - 1| over the tabulated times.
-double largestFrontDifference(const std::string& scene, const std::vector<double>& ref,
-                              const std::vector<std::string>& overrides, const std::vector<double>& times) {
+// The front with `overrides` against `ref`, at every tabulated time: the
+// fronts, Z and Z_ref, and the largest |Z/Z_ref - 1| printed under `label`.
+std::vector<double> frontAgainst(const std::string& scene, const std::vector<double>& ref,
+                                 const std::vector<std::string>& overrides, const std::vector<double>& times,
+                                 const std::string& label, double& largest) {
   long it = 0, steps = 0;
   const auto z = frontAtReferenceTimes(scene, overrides, times, it, steps);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < times.size(); ++k) worst = std::max(worst, std::abs(z[k] / ref[k] - 1.0));
-  std::printf("  %s, %-34s: largest front difference %.3f %% (%ld steps, %ld CG iterations)\n", scene.c_str(),
-              (overrides.empty() ? std::string("the scene") : overrides.front() + (overrides.size() > 1 ? ", " + overrides[1] : "")).c_str(),
-              100.0 * worst, steps, it);
-  return worst;
+  largest = 0.0;
+  for (std::size_t k = 0; k < times.size(); ++k) largest = std::max(largest, std::abs(z[k] / ref[k] - 1.0));
+  std::printf("  %s, %-30s: largest front difference %.3f %% (%ld steps, %ld CG iterations)\n", scene.c_str(),
+              label.c_str(), 100.0 * largest, steps, it);
+  return z;
+}
+
+// cg_amg and cholmod against one cg_jacobi run, 0.5 % at every tabulated time.
+void compareSolvers(const std::string& scene) {
+  const auto times = referenceTimes();
+  ASSERT_GE(times.size(), 12u);
+  long it_ref = 0, steps_ref = 0;
+  const auto ref = frontAtReferenceTimes(scene, {"solver.linear_solver=cg_jacobi"}, times, it_ref, steps_ref);
+  std::printf("  %s, cg_jacobi (the reference): %ld steps, %ld CG iterations\n", scene.c_str(), steps_ref, it_ref);
+  for (const std::string name : {"cg_amg", "cholmod"}) {
+    double largest = 0.0;
+    const auto z = frontAgainst(scene, ref, {"solver.linear_solver=" + name}, times, name, largest);
+    for (std::size_t k = 0; k < times.size(); ++k)
+      EXPECT_LT(std::abs(z[k] / ref[k] - 1.0), 0.005)
+          << scene << ", " << name << " at T = " << times[k] << ": Z = " << z[k] << " against " << ref[k];
+  }
 }
 
 // Courant 0.4 with twice the largest step against the scene's 0.2 (both
@@ -118,10 +110,12 @@ void compareCourant(const std::string& scene, const std::string& doubled_cap) {
   ASSERT_GE(times.size(), 12u);
   long it = 0, steps = 0;
   const auto ref = frontAtReferenceTimes(scene, {}, times, it, steps);
-  const double below = largestFrontDifference(scene, ref, {"time.courant=0.19"}, times);
-  const double spread = std::max(below, largestFrontDifference(scene, ref, {"time.courant=0.21"}, times));
-  const double bound = std::max(0.005, 1.5 * spread);
-  const double d = largestFrontDifference(scene, ref, {"time.courant=0.4", "time.dt=" + doubled_cap}, times);
+  double below = 0.0, above = 0.0, d = 0.0;
+  frontAgainst(scene, ref, {"time.courant=0.19"}, times, "time.courant=0.19", below);
+  frontAgainst(scene, ref, {"time.courant=0.21"}, times, "time.courant=0.21", above);
+  const double bound = std::max(0.005, 1.5 * std::max(below, above));
+  frontAgainst(scene, ref, {"time.courant=0.4", "time.dt=" + doubled_cap}, times,
+               "time.courant=0.4, time.dt=" + doubled_cap, d);
   EXPECT_LT(d, bound) << scene << ": Courant 0.4 moves the front by " << 100.0 * d << " %, against "
                       << 100.0 * bound << " % (1.5 x the spread under C = 0.19 and 0.21)";
 }
