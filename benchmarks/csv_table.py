@@ -1,4 +1,4 @@
-"""The CSV reader of the benchmark plot scripts (plot_flume_cases.py,
+"""The CSV reader of the benchmark plot scripts (plot_flume_cases.py, held_force_spectrum.py,
 plot_stability_map.py): a table a benchmark's --collect wrote, as a list of
 rows (dicts by column name), or a TableError whose message names the file
 and what is wrong with it, for the script to print and exit 2 on.

@@ -22,8 +22,13 @@ python3-matplotlib: run with /usr/bin/python3).
 """
 import argparse
 import math
+import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # csv_table.py, beside this script
+import csv_table  # noqa: E402
 
 WEIGHT = 500.0 * 0.3 * 0.1 * 9.81  # rho_b B H g of the section-3.1 barge [N/m]
 WINDOWS = [(1.0, 3.0), (3.0, 7.0)]  # the issue's window; the settled one
@@ -39,6 +44,18 @@ def low_pass(t, y, tau):
         a = 1.0 - math.exp(-(t[i] - t[i - 1]) / tau)
         z[i] = z[i - 1] + a * (y[i] - z[i - 1])
     return z
+
+
+def read_series(path):
+    """(time, barge_Fy) of a held run's series CSV; exit 2 naming the file if
+    it cannot be read or lacks those columns."""
+    try:
+        rows = csv_table.read_table(path, ("time", "barge_Fy"), "held-barge series",
+                                    "run pressure_schemes --case held first")
+    except csv_table.TableError as e:
+        print("held_force_spectrum.py: %s" % e, file=sys.stderr)
+        sys.exit(2)
+    return np.array([float(r["time"]) for r in rows]), np.array([float(r["barge_Fy"]) for r in rows])
 
 
 def periodogram(t, y):
@@ -71,12 +88,11 @@ def main():
         "%g-%s Hz" % (lo, "" if math.isinf(hi) else "%g" % hi) for lo, hi in BANDS) + " | " + " | ".join(
         "std %%, tau %g ms (lag %.1f deg)" % (1e3 * tau, math.degrees(math.atan(2 * math.pi * tau / ROLL_PERIOD)))
         for tau in taus) + " |"
+    series = [(label, read_series(path)) for path, label in zip(a.series, labels)]  # every file before any output
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
     spectra = []
-    for path, label in zip(a.series, labels):
-        d = np.genfromtxt(path, delimiter=",", names=True)
-        t, fy = d["time"], d["barge_Fy"]
+    for label, (t, fy) in series:
         filtered = [low_pass(t, fy, tau) for tau in taus]
         for lo, hi in WINDOWS:
             m = (t > lo) & (t <= hi)
