@@ -53,6 +53,10 @@ void declareSolver(po::options_description& d) {
   addOption<double>(d, "solver", "re_number_density", def.re_n, "l0",
                     "kernel radius of eqs 4, 5 and 13 (the seed's 2.1 is noisier in still water: see README)");
   addOption<double>(d, "solver", "re_laplacian", def.re_lap, "l0", "kernel radius of eq 6 (pressure equation, viscosity)");
+  addOption<std::string>(d, "solver", "reference_lattice", referenceLatticeName(def.reference_lattice), "",
+                         "lattice n0 and lambda (eqs 5, 7) are taken on, one particle per l0^2: square (the seed's) or "
+                         "hexagonal (the packing settled water takes; with square, it spreads over 1.2-1.5 % more "
+                         "area: docs/pressure.md, eleventh round)");
   addOption<double>(d, "solver", "beta", def.beta, "", "free-surface threshold of eq 13: n* < beta n0");
   addOption<std::string>(d, "solver", "dummy_pressure", def.neumann_dummies ? "neumann" : "none", "",
                          "dummies in eqs 4 and 9: neumann (P extrapolated by dP/dn = rho (g - a).n) or none "
@@ -366,6 +370,8 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   s.re_n = getInRange<double>(vm, src, "solver", "re_number_density", 1.01, 6.0);
   s.re_lap = getInRange<double>(vm, src, "solver", "re_laplacian", 1.01, 8.0);
   if (s.re_lap < s.re_n) badValue(src, "solver.re_laplacian", s.re_lap, "must not be smaller than solver.re_number_density");
+  s.reference_lattice =
+      referenceLatticeFromName(getChoice(vm, src, "solver", "reference_lattice", referenceLatticeNames()));
   s.beta = getInRange<double>(vm, src, "solver", "beta", 0.5, 0.9999);
   s.neumann_dummies = getChoice(vm, src, "solver", "dummy_pressure", {"neumann", "none"}) == "neumann";
   s.surface_count_ratio = getInRange<double>(vm, src, "solver", "surface_count_ratio", 0.0, 1.0);

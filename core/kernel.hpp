@@ -1,6 +1,6 @@
 #pragma once
 // MPS weight functions (seed section 2.2) and the reference constants n0 and
-// lambda (eqs 5 and 7) computed on a full lattice.
+// lambda (eqs 5 and 7) computed on a full lattice, square or hexagonal.
 #include <string>
 #include <vector>
 
@@ -40,10 +40,25 @@ inline double weightSlope(KernelType k, double r, double re) {
   return 0.0;
 }
 
-/// Reference values of the initial arrangement: n0 for number density and
+/// The arrangement n0 and lambda are taken on, both with one particle per l0^2.
+/// Square is the seed's (its particles start on that lattice). Hexagonal is
+/// the close packing the water's interior settles toward once its start
+/// lattice has rearranged (docs/pressure.md, eleventh round): at re = 3.1 l0
+/// with the linear kernel its n0 is 1.55 % above the square one's, so with
+/// the square n0 the density term of eq 9 holds the settled water at that
+/// n0 by spreading it over 1.2-1.5 % more area.
+enum class ReferenceLattice { Square, Hexagonal };
+
+ReferenceLattice referenceLatticeFromName(const std::string& name);  ///< throws std::invalid_argument
+std::vector<std::string> referenceLatticeNames();
+const char* referenceLatticeName(ReferenceLattice l);
+
+/// Reference values of the liquid's arrangement: n0 for number density and
 /// gradient (radius re_n) and, for the Laplacian (radius re_lap), its own
-/// n0_lap and lambda of eq 7. They are taken at the centre of a full square
-/// lattice of spacing l0, so no particle's luck near a boundary enters them.
+/// n0_lap and lambda of eq 7. They are taken at the centre of a full lattice
+/// with one particle per l0^2 (a square one of spacing l0, or a hexagonal one
+/// of spacing l0 sqrt(2/sqrt 3)), so no particle's luck near a boundary
+/// enters them.
 struct KernelConstants {
   KernelType type = KernelType::Linear;
   double l0 = 0.0;
@@ -55,6 +70,7 @@ struct KernelConstants {
   double count0 = 0.0;   ///< neighbours within re_n on the lattice
 };
 
-KernelConstants latticeConstants(KernelType type, double l0, double re_n, double re_lap);
+KernelConstants latticeConstants(KernelType type, double l0, double re_n, double re_lap,
+                                 ReferenceLattice lattice = ReferenceLattice::Square);
 
 }  // namespace mps2d

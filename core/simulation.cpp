@@ -24,7 +24,7 @@ class ScopedTimer {
 
 Simulation::Simulation(SimulationSettings s, Particles p)
     : s_(std::move(s)), p_(std::move(p)),
-      kc_(latticeConstants(s_.kernel, s_.l0, s_.re_n * s_.l0, s_.re_lap * s_.l0)) {
+      kc_(latticeConstants(s_.kernel, s_.l0, s_.re_n * s_.l0, s_.re_lap * s_.l0, s_.reference_lattice)) {
   s_.pressure.surface_head = s_.gravity.norm() * s_.surface_depth * s_.l0;
   refreshNeighbors();
 }

@@ -73,6 +73,9 @@ struct SimulationSettings {
   KernelType kernel = KernelType::Linear;
   double re_n = 3.1;       ///< number density / gradient radius, in l0
   double re_lap = 3.1;     ///< Laplacian radius, in l0
+  /// The lattice n0 and lambda (eqs 5, 7) are taken on (core/kernel.hpp):
+  /// square, as the seed, or hexagonal, the packing the settled water takes.
+  ReferenceLattice reference_lattice = ReferenceLattice::Square;
   bool neumann_dummies = true;  ///< dummy pressure by the wall condition (see DummyPressure)
   bool clip_dummy_pressure = false;  ///< the gradient sees max(0, P_j) of wet dummies (DummyPressure)
   double beta = 0.97;      ///< eq 13

@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "core/collision.hpp"
@@ -683,5 +684,82 @@ TEST_P(ViscousLaplacian, WallsEnterDummiesDoNot) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, ViscousLaplacian, ::testing::Values(KernelType::Linear, KernelType::Koshizuka));
+
+// ---------------------------------------------------------------------------
+// The reference lattice of n0 and lambda (eqs 5, 7; core/kernel.hpp).
+
+// Against the shells written out by hand, one particle per l0^2 on both,
+// linear kernel, re_n = re_lap = 3.1 l0:
+// - square: 4 at l0, 4 at sqrt 2, 4 at 2, 8 at sqrt 5, 4 at sqrt 8 and 4 at 3
+//   (28 within re);
+// - hexagonal of spacing a = l0 sqrt(2/sqrt 3) = 1.0746 l0: 6 at a, 6 at
+//   sqrt 3 a, 6 at 2a and 12 at sqrt 7 a (30; the next shell, 3a = 3.22 l0,
+//   is outside).
+// The ratio of the two n0, 1.0155, is the figure docs/pressure.md's eleventh
+// round gives for the settled water's excess. Tolerance 1e-12 relative.
+TEST(ReferenceLattice, ConstantsAreTheShellSumsOfEachLattice) {
+  struct Shell {
+    double r;  // in l0
+    int count;
+  };
+  const double re = 3.1, a = std::sqrt(2.0 / std::sqrt(3.0));
+  const std::vector<Shell> square = {{1, 4}, {std::sqrt(2.0), 4}, {2, 4}, {std::sqrt(5.0), 8}, {std::sqrt(8.0), 4}, {3, 4}};
+  const std::vector<Shell> hexagonal = {{a, 6}, {std::sqrt(3.0) * a, 6}, {2 * a, 6}, {std::sqrt(7.0) * a, 12}};
+  const auto check = [&](ReferenceLattice lat, const std::vector<Shell>& shells) {
+    double n0 = 0, wr2 = 0, count = 0;
+    for (const Shell& s : shells) {
+      const double w = 1.0 - s.r / re;
+      n0 += s.count * w;
+      wr2 += s.count * w * s.r * s.r * kL0 * kL0;
+      count += s.count;
+    }
+    const auto kc = latticeConstants(KernelType::Linear, kL0, re * kL0, re * kL0, lat);
+    EXPECT_NEAR(kc.n0, n0, 1e-12 * n0) << referenceLatticeName(lat);
+    EXPECT_NEAR(kc.n0_lap, n0, 1e-12 * n0) << referenceLatticeName(lat);
+    EXPECT_NEAR(kc.lambda, wr2 / n0, 1e-12 * wr2 / n0) << referenceLatticeName(lat);
+    EXPECT_EQ(kc.count0, count) << referenceLatticeName(lat);
+    return kc.n0;
+  };
+  const double n_square = check(ReferenceLattice::Square, square);
+  const double n_hex = check(ReferenceLattice::Hexagonal, hexagonal);
+  EXPECT_NEAR(n_hex / n_square, 1.0155, 5e-5);
+  // The default is the seed's square lattice.
+  EXPECT_EQ(latticeConstants(KernelType::Linear, kL0, re * kL0, re * kL0).n0, n_square);
+}
+
+// The core's own eq 5 on a hexagonal cloud of one particle per l0^2 gives the
+// hexagonal n0 at every particle at least re from the cloud's edge, for both
+// kernels: the constants and the operator describe the same packing.
+// Tolerance 1e-12 relative (a sum of 30 terms).
+TEST(ReferenceLattice, HexagonalCloudHasTheHexagonalNumberDensity) {
+  const double a = kL0 * std::sqrt(2.0 / std::sqrt(3.0));
+  for (const KernelType type : {KernelType::Linear, KernelType::Koshizuka}) {
+    Particles p;
+    const int n = 17;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        p.add(Kind::Fluid, Role::Fluid, Vec2((i + 0.5 * (j % 2)) * a, j * 0.5 * std::sqrt(3.0) * a), Vec2::Zero(), kRho, -1);
+    const auto kc = latticeConstants(type, kL0, 3.1 * kL0, 3.1 * kL0, ReferenceLattice::Hexagonal);
+    const auto nb = neighbours(p, 3.3 * kL0);
+    std::vector<double> nd;
+    numberDensity(p, nb, kc, nd);
+    const Vec2 centre = p.pos[static_cast<std::size_t>((n / 2) * n + n / 2)];
+    int checked = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2 d = p.pos[i] - centre;
+      if (std::abs(d.x()) > 4 * a || std::abs(d.y()) > 4 * a) continue;
+      EXPECT_NEAR(nd[i], kc.n0, 1e-12 * kc.n0) << kernelName(type) << " particle " << i;
+      ++checked;
+    }
+    EXPECT_GT(checked, 40);
+    EXPECT_GT(kc.n0, latticeConstants(type, kL0, 3.1 * kL0, 3.1 * kL0).n0);
+  }
+}
+
+TEST(ReferenceLattice, NamesRoundTripAndUnknownNamesAreRefused) {
+  for (const auto& name : referenceLatticeNames())
+    EXPECT_EQ(referenceLatticeName(referenceLatticeFromName(name)), name);
+  EXPECT_THROW(referenceLatticeFromName("hex"), std::invalid_argument);
+}
 
 }  // namespace

@@ -361,6 +361,7 @@ TEST(SceneOptions, DescribeAllOptionsListsSectionsKeysDefaultsUnits) {
       {"fluid.viscosity", "1e-06", "[m^2/s]"},
       {"solver.kernel", "linear", ""},
       {"solver.re_number_density", "3.1", "[l0]"},
+      {"solver.reference_lattice", "square", ""},
       {"solver.beta", "0.97", ""},
       {"solver.source", "tanaka_masunaga", ""},
       {"solver.dummy_pressure", "neumann", ""},
