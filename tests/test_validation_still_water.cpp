@@ -108,3 +108,46 @@ TEST(StillWaterValidation, HydrostaticPressureRestAndLevel) {
               (f.level_late - f.level0) / l0);
   EXPECT_LT(std::abs(f.level_late - f.level0), 0.5 * l0);
 }
+
+// The settled water's volume under solver.reference_lattice = hexagonal
+// (docs/pressure.md, eleventh round). Reference: an incompressible liquid
+// keeps its volume, so once the square start lattice has rearranged, the
+// interior's particles must still take l0^2 each.
+// The figure is the area per particle in a box of the interior (x 0.1-0.6 m,
+// y 0.06-0.19 m: its edges on the start lattice's cell edges, so it holds
+// exactly 100 x 26 particles at t = 0), averaged over t in [2, 2.5] s, every
+// 50 steps (11 samples), at l0 = 0.005 m where the interior is deep enough
+// (26 rows) for its count to resolve 0.2 %.
+// Measured: the square reference (the default) gives 1.0131 here (the
+// rearranged packing's n at l0^2 per particle is about 9.13, against the
+// square lattice's n0 of 9.013, so the density term spreads it out), the
+// hexagonal one 0.9995. Tolerance 0.5 %: the count's own scatter is about
+// 0.2 %, and the square reference's 1.3 % fails it.
+TEST(StillWaterValidation, HexagonalReferenceKeepsTheSettledInteriorsArea) {
+  auto d = readScene(validation::dataPath("still_water.ini"),
+                     {"domain.l0=0.005", "time.end_time=2.5", "solver.reference_lattice=hexagonal"});
+  auto b = buildScene(d);
+  Simulation& sim = *b.sim;
+  const double l0 = sim.settings().l0, x0 = 0.1, x1 = 0.6, y0 = 0.06, y1 = 0.19;
+  const auto boxCount = [&] {
+    long n = 0;
+    const auto& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      n += p.kind[i] == Kind::Fluid && p.pos[i].x() > x0 && p.pos[i].x() < x1 && p.pos[i].y() > y0 && p.pos[i].y() < y1;
+    return n;
+  };
+  ASSERT_EQ(boxCount(), 100 * 26);
+  double sum_area = 0.0;
+  int samples = 0;
+  while (sim.time() < d.end_time - 1e-9) {
+    const auto r = sim.step(d.end_time);
+    if (sim.time() < 2.0 - 1e-9 || r.step % 50 != 0) continue;
+    sum_area += (x1 - x0) * (y1 - y0) / (double(boxCount()) * l0 * l0);
+    ++samples;
+  }
+  ASSERT_EQ(samples, 11);
+  const double area = sum_area / samples;
+  std::printf("  %s reference: interior area per particle over t in [2, 2.5] s %.4f l0^2\n",
+              referenceLatticeName(sim.settings().reference_lattice), area);
+  EXPECT_LT(std::abs(area - 1.0), 0.005);
+}
