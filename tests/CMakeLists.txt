@@ -55,6 +55,15 @@ add_test(NAME python_package
 set_tests_properties(python_package PROPERTIES
   LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
 
+# benchmarks/water_arrangement.py (docs/pressure.md, eleventh round) on a
+# tiny still-water run, against the start lattice's analytical figures
+# (tests/test_water_arrangement.sh; a few seconds). Label python; skipped (77)
+# without Debian's python3-numpy, -h5py or -scipy.
+add_test(NAME water_arrangement
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_water_arrangement.sh $<TARGET_FILE:mps2d> ${PROJECT_SOURCE_DIR})
+set_tests_properties(water_arrangement PROPERTIES
+  LABELS python SKIP_RETURN_CODE 77 TIMEOUT 120 ENVIRONMENT "OMP_NUM_THREADS=1")
+
 # The XDMF as ParaView reads it, and scripts/render_frames.py, with Debian's
 # pvpython (skipped, exit 77, without it): tests/test_paraview.sh. About 10 s
 # and 30 s; ctest -L paraview runs just these. Not labelled unit: the
