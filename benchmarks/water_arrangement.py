@@ -75,8 +75,8 @@ def main():
             x, y = P[:, 0], P[:, 1]
             lv = []
             for x0, x1 in levels:
-                tops = [y[fluid & (x >= c) & (x < c + l0)].max()
-                        for c in np.arange(x0, x1 - 1e-9 * l0, l0) if (fluid & (x >= c) & (x < c + l0)).any()]
+                columns = (y[fluid & (x >= c) & (x < c + l0)] for c in np.arange(x0, x1 - 1e-9 * l0, l0))
+                tops = [col.max() for col in columns if col.size]
                 if tops:
                     lv.append(np.median(tops) + 0.5 * l0)
             inside = np.nonzero(fluid & (x > box[0]) & (x < box[1]) & (y > box[2]) & (y < box[3]))[0]
