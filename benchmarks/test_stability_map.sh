@@ -70,8 +70,9 @@ outcome_of() { awk -F, -v k="$2" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = 
 end=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next } { print $col["end_s"] }' "$work/div/stability_map.csv")
 awk -v e="$end" 'BEGIN { exit !(e > 0 && e < 1) }' || fail "the courant check fired at t = '$end', not within the 1 s run"
 
-# A wall-time limit no run meets: a timeout row.
-"$map" --case 1 --timeout 0.05 --out "$work/slow" "${axes[@]}" > "$work/slow.log" 2>&1 || fail "--case 1 --timeout failed"
+# A wall-time limit no run meets: a timeout row. The 1 s case takes only
+# about 0.04 s of wall time at this spacing, so this one runs 30 s.
+"$map" --case 1 --timeout 0.05 --out "$work/slow" --duration 30 "${base[@]}" > "$work/slow.log" 2>&1 || fail "--case 1 --timeout failed"
 "$map" --collect "$work/slow" > /dev/null 2>&1 || fail "--collect of the timed-out case failed"
 [ "$(outcome_of "$work/slow/stability_map.csv" 1)" = "timeout/wall_time_limit" ] ||
   fail "a 0.05 s limit gave $(outcome_of "$work/slow/stability_map.csv" 1), not a timeout"
