@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "operators.hpp"
@@ -51,13 +53,9 @@ void Simulation::refreshNeighbors() {
 StepReport Simulation::step(double t_target) {
   StepReport r;
   r.dt_nominal = nominalTimeStep();
-  // Reach t_target in whole steps of equal length <= the nominal one (never a
-  // sliver: eq 9's source scales as 1/dt^2, so a short step is a violent one).
-  const double remaining = t_target - t_;
-  const double n_steps = std::max(1.0, std::ceil(remaining / r.dt_nominal - 1e-9));
-  const bool lands = std::isfinite(t_target) && n_steps == 1.0;
-  r.dt = lands ? remaining : std::isfinite(t_target) ? remaining / n_steps : r.dt_nominal;
-  const double t_new = lands ? t_target : t_ + r.dt;
+  const StepSpan span = stepSpan(t_target, r.dt_nominal);
+  r.dt = span.dt;
+  const double t_new = span.t_new;
   const EnergyBudget energy_before = energyBudget();
   for (auto& b : bodies_) b->beginStep(t_);
   {
@@ -80,6 +78,12 @@ StepReport Simulation::step(double t_target) {
     for (auto& b : bodies_) b->endStep(ctx);
   }
   t_ = t_new;
+  if (span.on_grid) {
+    ++grid_steps_;
+  } else if (t_ == t_target) {  // landed on a target off the grid: it starts again there
+    grid_origin_ = t_;
+    grid_steps_ = 0;
+  }
   r.time = t_;
   r.step = ++step_;
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -95,6 +99,30 @@ StepReport Simulation::step(double t_target) {
     refreshNeighbors();  // the list holds indices, which the permutation changed
   }
   return r;
+}
+
+double Simulation::gridTime(long k) const {
+  // Rounded to 15 significant digits, as the output times are (app/runner),
+  // so k dt lands on the time 0.3 and not on 3 * 0.1.
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.15g", grid_origin_ + double(k) * s_.time.dt);
+  return std::strtod(buf, nullptr);
+}
+
+// Reach t_target in whole steps of equal length <= the nominal one (never a
+// sliver: eq 9's source scales as 1/dt^2, so a short step is a violent one).
+// A fixed step takes dt itself while t_target is on its grid (TimeSettings).
+Simulation::StepSpan Simulation::stepSpan(double t_target, double dt_nominal) const {
+  if (!s_.time.adaptive) {
+    const bool target_on_grid =
+        !std::isfinite(t_target) || gridTime(std::lround((t_target - grid_origin_) / s_.time.dt)) == t_target;
+    if (target_on_grid) return {s_.time.dt, gridTime(grid_steps_ + 1), true};
+  }
+  const double remaining = t_target - t_;
+  const double n_steps = std::max(1.0, std::ceil(remaining / dt_nominal - 1e-9));
+  const bool lands = std::isfinite(t_target) && n_steps == 1.0;
+  const double dt = lands ? remaining : std::isfinite(t_target) ? remaining / n_steps : dt_nominal;
+  return {dt, lands ? t_target : t_ + dt, false};
 }
 
 // Every particle that moves counts: the fluid, walls driven in time (at

@@ -35,6 +35,12 @@ class SimulationError : public std::runtime_error {
 /// every step lies in [h/2, h] of the nominal step (the one exception: when
 /// the Courant step more than doubles in one step, a step may be as short as
 /// half the previous step) and the target is landed on exactly.
+/// A fixed step whose targets are whole multiples of it is taken as exactly
+/// dt, and the time after k steps is origin + k dt (rounded to 15
+/// significant digits, as the output times are): the output and end times
+/// then are not part of the run, and two runs that differ only in them take
+/// the same steps to the bit. A target off that grid is reached by the
+/// spread steps, and the grid starts again from it.
 struct TimeSettings {
   bool adaptive = false;  ///< Courant condition (the seed's choice) or fixed
   double dt = 1e-3;       ///< fixed step, or the largest adaptive step [s]
@@ -160,6 +166,13 @@ class Simulation {
 
  private:
   double nominalTimeStep() const;
+  double gridTime(long k) const;
+  /// The step toward t_target: its length and the time it ends at.
+  struct StepSpan {
+    double dt, t_new;
+    bool on_grid;
+  };
+  StepSpan stepSpan(double t_target, double dt_nominal) const;
   void moveKinematic(double t_new);
   void predict(double dt);
   void updateNumberDensity();
@@ -188,12 +201,15 @@ class Simulation {
   std::vector<Vec2> scratch_vec_;
   double t_ = 0.0;
   long step_ = 0;
+  // The fixed step's grid (TimeSettings): t = gridTime(grid_steps_).
+  double grid_origin_ = 0.0;
+  long grid_steps_ = 0;
   PhaseTimes times_;
 
  public:
   // ---- Checkpoints (core/simulation_state.cpp) ----
   /// Writes everything the next step reads, under keys "sim.*" and
-  /// "body.NAME.*": t and the step count (exact bits), every particle array
+  /// "body.NAME.*": t, the step count and the fixed step's grid (exact bits), every particle array
   /// in storage order (the fluid tail is permuted every reorder_interval
   /// steps), the neighbour list (built mid-step at r*; the next step's
   /// collisions and viscous Laplacian use it), and each body's state. The

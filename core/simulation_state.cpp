@@ -28,6 +28,8 @@ std::vector<E> enumsFrom(const std::vector<std::int8_t>& v) {
 void Simulation::saveState(Checkpoint& c) const {
   c.putScalar<double>("sim.time", t_);
   c.putScalar<std::int64_t>("sim.step", step_);
+  c.putScalar<double>("sim.grid_origin", grid_origin_);
+  c.putScalar<std::int64_t>("sim.grid_steps", grid_steps_);
   c.putScalar<std::uint64_t>("sim.particles", p_.size());
   c.putScalar<std::uint64_t>("sim.fluid_begin", p_.fluid_begin);
   c.putVec2("sim.pos", p_.pos);
@@ -125,6 +127,10 @@ void Simulation::restoreState(const Checkpoint& c) {
   nb_ = std::move(nb);
   t_ = c.getScalar<double>("sim.time");
   step_ = c.getScalar<std::int64_t>("sim.step");
+  // A checkpoint from before the fixed step's grid starts one at its time.
+  const bool has_grid = c.has("sim.grid_origin") && c.has("sim.grid_steps");
+  grid_origin_ = has_grid ? c.getScalar<double>("sim.grid_origin") : t_;
+  grid_steps_ = has_grid ? c.getScalar<std::int64_t>("sim.grid_steps") : 0;
 }
 
 }  // namespace mps2d

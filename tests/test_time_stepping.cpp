@@ -167,6 +167,58 @@ TEST(TimeStepping, StepLandsOnTheTargetInEqualSteps) {
   EXPECT_EQ(sim.step().dt, 0.001);
 }
 
+// A fixed step takes exactly time.dt while the targets are on its grid, so
+// the output and end times are not part of the run. Before, the interval to
+// each target was spread as remaining / n, which is not exactly dt, and two
+// runs differing only in output.snapshot_interval took steps differing in
+// their last bits (the held barge's mean force moved by 0.2 %).
+TEST(TimeStepping, FixedStepRunIsTheSameWhateverItsOutputTimes) {
+  auto run = [](const std::vector<double>& targets, int free_steps) {
+    auto d = readScene(validation::dataPath("oscillating_tank.ini"), {"domain.l0=0.02", "time.dt=0.001"});
+    auto b = buildScene(d);
+    Simulation& sim = *b.sim;
+    std::vector<double> dts;
+    for (double t : targets)
+      while (sim.time() < t) dts.push_back(sim.step(t).dt);
+    for (int k = 0; k < free_steps; ++k) dts.push_back(sim.step().dt);
+    return std::make_pair(dts, sim.particles().pos);
+  };
+  // 60 steps to t = 0.06 s: snapshots every 10 ms, every 7 ms and 25 ms
+  // (on the grid), and no target at all.
+  const auto a = run({0.01, 0.02, 0.03, 0.04, 0.05, 0.06}, 0);
+  const auto b = run({0.007, 0.014, 0.021, 0.025, 0.05, 0.06}, 0);
+  const auto c = run({}, 60);
+  ASSERT_EQ(a.first.size(), 60u);
+  ASSERT_EQ(b.first.size(), 60u);
+  for (std::size_t k = 0; k < 60; ++k) {
+    EXPECT_EQ(a.first[k], 0.001) << "step " << k;
+    EXPECT_EQ(b.first[k], 0.001) << "step " << k;
+  }
+  for (std::size_t i = 0; i < a.second.size(); ++i) {
+    ASSERT_EQ(a.second[i].x(), c.second[i].x()) << "particle " << i;
+    ASSERT_EQ(a.second[i].y(), c.second[i].y()) << "particle " << i;
+    ASSERT_EQ(b.second[i].x(), c.second[i].x()) << "particle " << i;
+    ASSERT_EQ(b.second[i].y(), c.second[i].y()) << "particle " << i;
+  }
+}
+
+// A target off the grid (2.5 steps away) is reached by equal spread steps;
+// the grid then starts again from it, and a target on the new grid is
+// reached in whole steps of dt.
+TEST(TimeStepping, FixedStepGridStartsAgainAfterATargetOffIt) {
+  auto d = readScene(validation::dataPath("still_water.ini"), {"time.dt=0.001"});
+  auto b = buildScene(d);
+  Simulation& sim = *b.sim;
+  std::vector<double> dts;
+  while (sim.time() < 0.0025) dts.push_back(sim.step(0.0025).dt);
+  ASSERT_EQ(dts.size(), 3u);
+  dts.clear();
+  while (sim.time() < 0.0065) dts.push_back(sim.step(0.0065).dt);
+  ASSERT_EQ(dts.size(), 4u);
+  for (double dt : dts) EXPECT_EQ(dt, 0.001);
+  EXPECT_EQ(sim.time(), 0.0065);
+}
+
 namespace {
 // Still water (l0 = 0.01 m) with the seed's barge as an equation-of-motion
 // body launched sideways at 4 m/s: its hull particles (Role::Boundary and
