@@ -233,7 +233,9 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   Simulation& sim = *built.sim;
   sum.particles = sim.particles().size();
   RunLoopState loop;
-  loop.next_snapshot = d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time;  // snapshot 1
+  // Snapshot 1, as snapshotTime(1) below gives it (an interval such as
+  // 0.09999999999999999 is the output time 0.1, as its later multiples are).
+  loop.next_snapshot = decimalTime(d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time);
   if (ctl.resume) loop = checkpoint.restore(resume_from, sim, ctl.command_line);
 
   const std::vector<SeriesColumn> layout = seriesLayout(d, built);
@@ -260,11 +262,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   // time. Simulation::step lands on each exactly, with whole steps of at
   // least half the nominal one (TimeSettings).
   const double interval = d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time;
-  auto snapshotTime = [interval](long k) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.15g", double(k) * interval);
-    return std::strtod(buf, nullptr);
-  };
+  auto snapshotTime = [interval](long k) { return decimalTime(double(k) * interval); };
   double& next_snapshot = loop.next_snapshot;  // a checkpoint carries it
   StepReport last;
   try {

@@ -53,6 +53,10 @@ void Simulation::refreshNeighbors() {
 StepReport Simulation::step(double t_target) {
   StepReport r;
   r.dt_nominal = nominalTimeStep();
+  if (!s_.time.adaptive && t_ != gridTime(grid_steps_)) {
+    grid_origin_ = t_;  // a spread step (a target off the grid) left it: the grid starts again here
+    grid_steps_ = 0;
+  }
   const StepSpan span = stepSpan(t_target, r.dt_nominal);
   r.dt = span.dt;
   const double t_new = span.t_new;
@@ -78,12 +82,7 @@ StepReport Simulation::step(double t_target) {
     for (auto& b : bodies_) b->endStep(ctx);
   }
   t_ = t_new;
-  if (span.on_grid) {
-    ++grid_steps_;
-  } else if (t_ == t_target) {  // landed on a target off the grid: it starts again there
-    grid_origin_ = t_;
-    grid_steps_ = 0;
-  }
+  if (span.on_grid) ++grid_steps_;
   r.time = t_;
   r.step = ++step_;
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -101,21 +100,23 @@ StepReport Simulation::step(double t_target) {
   return r;
 }
 
-double Simulation::gridTime(long k) const {
-  // Rounded to 15 significant digits, as the output times are (app/runner),
-  // so k dt lands on the time 0.3 and not on 3 * 0.1.
+double decimalTime(double t) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.15g", grid_origin_ + double(k) * s_.time.dt);
+  std::snprintf(buf, sizeof buf, "%.15g", t);
   return std::strtod(buf, nullptr);
 }
+
+// Rounded as the output times are (app/runner), so that k dt lands on them.
+double Simulation::gridTime(long k) const { return decimalTime(grid_origin_ + double(k) * s_.time.dt); }
 
 // Reach t_target in whole steps of equal length <= the nominal one (never a
 // sliver: eq 9's source scales as 1/dt^2, so a short step is a violent one).
 // A fixed step takes dt itself while t_target is on its grid (TimeSettings).
 Simulation::StepSpan Simulation::stepSpan(double t_target, double dt_nominal) const {
   if (!s_.time.adaptive) {
-    const bool target_on_grid =
-        !std::isfinite(t_target) || gridTime(std::lround((t_target - grid_origin_) / s_.time.dt)) == t_target;
+    // t_ is gridTime(grid_steps_) here (step); the target must lie a whole number of steps ahead.
+    const long k = std::isfinite(t_target) ? std::lround((t_target - grid_origin_) / s_.time.dt) : 0;
+    const bool target_on_grid = !std::isfinite(t_target) || (k > grid_steps_ && gridTime(k) == t_target);
     if (target_on_grid) return {s_.time.dt, gridTime(grid_steps_ + 1), true};
   }
   const double remaining = t_target - t_;

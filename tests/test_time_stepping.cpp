@@ -202,6 +202,79 @@ TEST(TimeStepping, FixedStepRunIsTheSameWhateverItsOutputTimes) {
   }
 }
 
+// The same through the runner, as a user sees it: the oscillating tank to
+// 0.042 s with snapshots every 7 ms, every 21 ms and none ends in the same
+// state to the bit, and every step is time.dt.
+TEST(TimeStepping, RunsDifferingOnlyInTheirSnapshotIntervalEndAlike) {
+  auto run = [](const std::string& interval) {
+    auto d = readScene(validation::dataPath("oscillating_tank.ini"),
+                       {"domain.l0=0.02", "time.dt=0.001", "time.end_time=0.042", "output.snapshot_interval=" + interval,
+                        "output.stem=tank"});
+    const fs::path out = freshDir("interval_" + interval);
+    std::vector<Vec2> pos;
+    std::size_t steps = 0, off_dt = 0;
+    RunControl ctl;
+    ctl.on_step = [&](const Simulation& sim, const StepReport& r) {
+      ++steps;
+      off_dt += r.dt != 0.001;
+      pos = sim.particles().pos;
+    };
+    const auto s = runScene(d, out, ctl);
+    EXPECT_TRUE(s.completed) << s.failure;
+    EXPECT_EQ(s.sim_time, 0.042);
+    EXPECT_EQ(steps, 42u) << "interval " << interval;
+    EXPECT_EQ(off_dt, 0u) << "interval " << interval;
+    fs::remove_all(out);
+    return pos;
+  };
+  const auto a = run("0.007"), b = run("0.021"), c = run("0");
+  ASSERT_EQ(a.size(), c.size());
+  ASSERT_EQ(b.size(), c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    ASSERT_TRUE(a[i] == c[i]) << "particle " << i;
+    ASSERT_TRUE(b[i] == c[i]) << "particle " << i;
+  }
+}
+
+// An interval given to more digits than the output times keep is its
+// 15-digit decimal from the first snapshot on: 0.09999999999999999 s gives
+// snapshots at 0.1 and 0.2 s in whole steps, not a first one 1e-17 s short
+// followed by a 1e-17 s step.
+TEST(TimeStepping, IntervalBeyondFifteenDigitsGivesWholeSteps) {
+  auto d = readScene(validation::dataPath("still_water.ini"),
+                     {"domain.l0=0.02", "time.dt=0.001", "time.end_time=0.2",
+                      "output.snapshot_interval=0.09999999999999999", "output.stem=sw"});
+  const fs::path out = freshDir("long_interval");
+  double shortest = 1.0;
+  RunControl ctl;
+  ctl.on_step = [&](const Simulation&, const StepReport& r) { shortest = std::min(shortest, r.dt); };
+  const auto s = runScene(d, out, ctl);
+  ASSERT_TRUE(s.completed) << s.failure;
+  EXPECT_EQ(s.steps, 200);
+  EXPECT_EQ(shortest, 0.001);
+  const auto names = h5test::snapshotNames(out / "sw.h5");
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(h5test::doubleAttribute(out / "sw.h5", "/snapshots/" + names[1], "time"), 0.1);
+  EXPECT_EQ(h5test::doubleAttribute(out / "sw.h5", "/snapshots/" + names[2], "time"), 0.2);
+  fs::remove_all(out);
+}
+
+// Time never goes back: a spread step leaves the grid, and the grid then
+// starts again at the time reached (here a free step after two of the three
+// spread steps to 2.5 ms).
+TEST(TimeStepping, FreeStepAfterASpreadStepGoesOnFromThere) {
+  auto d = readScene(validation::dataPath("still_water.ini"), {"time.dt=0.001"});
+  auto b = buildScene(d);
+  Simulation& sim = *b.sim;
+  sim.step(0.0025);
+  sim.step(0.0025);
+  const double t = sim.time();
+  EXPECT_NEAR(t, 0.0025 * 2.0 / 3.0, 1e-15);
+  EXPECT_EQ(sim.step().dt, 0.001);
+  EXPECT_NEAR(sim.time(), t + 0.001, 1e-15);
+  EXPECT_GT(sim.time(), t);
+}
+
 // A target off the grid (2.5 steps away) is reached by equal spread steps;
 // the grid then starts again from it, and a target on the new grid is
 // reached in whole steps of dt.
