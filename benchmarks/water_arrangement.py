@@ -16,7 +16,12 @@ For each snapshot of an mps2d run (the HDF5 file the run writes) it prints:
   lattice, 6 on a hexagonal one;
 - the fluid particles per l0^2 in the layers 0-1 l0 and 1-2 l0 below the
   level, over the --level columns (1 on the start lattice; the Dirichlet top
-  row crowds to 1.5-1.7: docs/pressure.md, twelfth round).
+  row crowds to 1.5-1.7: docs/pressure.md, twelfth round);
+- the fluid particles eq 13 marks as free surface, how many of them lie more
+  than 2 l0 under the level (anywhere in x), and the rms speed of the marked
+  and of the other fluid particles [m/s] (the solved surface's thin layers
+  mark submerged particles, and it jitters: docs/pressure.md, thirteenth
+  round).
 
 Needs numpy, h5py and scipy (Debian: python3-numpy python3-h5py python3-scipy);
 run it under /usr/bin/python3. Example, from docs/pressure.md:
@@ -70,8 +75,9 @@ def main():
         except (OSError, KeyError) as e:
             sys.exit('water_arrangement.py: %s: not an mps2d run file with snapshots (%s)' % (fn, e))
         print(fn)
-        print('%8s %10s %10s %10s %12s %12s %8s %9s %9s' % ('t [s]', 'level [m]', 'area/l0^2', 'n', 'n nominal',
-                                                          'neighbours', 'count', 'layer 1', 'layer 2'))
+        print('%8s %10s %10s %10s %12s %12s %8s %9s %9s %8s %8s %10s %10s' % (
+            't [s]', 'level [m]', 'area/l0^2', 'n', 'n nominal', 'neighbours', 'count', 'layer 1', 'layer 2',
+            'surface', 'deep', 'rms surf', 'rms other'))
         for k in snaps:
             s = snaps[k]
             P = s['position'][:]
@@ -116,9 +122,15 @@ def main():
                 m += 1
             if m == 0:
                 sys.exit('water_arrangement.py: --box %s is too small: no particle is re from its edges' % a.box)
-            print('%8.3f %10s %10.4f %10.4f %12.4f %12.2f %8d %s %s' % (
+            # The free surface eq 13 marked, and the speeds.
+            marked = fluid & (s['free_surface'][:] != 0)
+            deep = '%8d' % np.count_nonzero(marked & (y < np.mean(lv) - 2.0 * l0)) if lv else '%8s' % '-'
+            speed = np.hypot(s['velocity'][:, 0], s['velocity'][:, 1])
+            rms = ['%10.4f' % np.sqrt(np.mean(speed[sel] ** 2)) if np.any(sel) else '%10s' % '-'
+                   for sel in (marked, fluid & ~marked)]
+            print('%8.3f %10s %10.4f %10.4f %12.4f %12.2f %8d %s %s %8d %s %s %s' % (
                 s.attrs['time'], '%.5f' % np.mean(lv) if lv else '-', area, n / m, nn / m, cnt / m, len(areas),
-                layers[0], layers[1]))
+                layers[0], layers[1], np.count_nonzero(marked), deep, rms[0], rms[1]))
 
 
 if __name__ == '__main__':
