@@ -232,10 +232,15 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   BuiltScene built = buildScene(d, ctl.stop);  // input errors and interruptions surface here, before any output is made
   Simulation& sim = *built.sim;
   sum.particles = sim.particles().size();
+  // Output times: snapshot k at k * interval (read back from 15 significant
+  // digits, so the time 0.3 is the double 0.3 and not 3 * 0.1, and an
+  // interval of 0.09999999999999999 gives 0.1 from snapshot 1 on), and the
+  // end time. Simulation::step lands on each exactly, with whole steps of at
+  // least half the nominal one (TimeSettings).
+  const double interval = d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time;
+  auto snapshotTime = [interval](long k) { return decimalTime(double(k) * interval); };
   RunLoopState loop;
-  // Snapshot 1, as snapshotTime(1) below gives it (an interval such as
-  // 0.09999999999999999 is the output time 0.1, as its later multiples are).
-  loop.next_snapshot = decimalTime(d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time);
+  loop.next_snapshot = snapshotTime(1);
   if (ctl.resume) loop = checkpoint.restore(resume_from, sim, ctl.command_line);
 
   const std::vector<SeriesColumn> layout = seriesLayout(d, built);
@@ -257,12 +262,6 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
     checkpoint.write(sim, out, loop, omp_get_wtime());
   };
   Progress progress(ctl.progress, sim.time(), sim.stepCount(), sim.particles().size());
-  // Output times: snapshot k at k * interval (read back from 15 significant
-  // digits, so the time 0.3 is the double 0.3 and not 3 * 0.1), and the end
-  // time. Simulation::step lands on each exactly, with whole steps of at
-  // least half the nominal one (TimeSettings).
-  const double interval = d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time;
-  auto snapshotTime = [interval](long k) { return decimalTime(double(k) * interval); };
   double& next_snapshot = loop.next_snapshot;  // a checkpoint carries it
   StepReport last;
   try {

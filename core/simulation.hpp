@@ -41,17 +41,17 @@ class SimulationError : public std::runtime_error {
 /// then are not part of the run, and two runs that differ only in them take
 /// the same steps to the bit. A target off that grid is reached by the
 /// spread steps, and the grid starts again from it.
-/// t rounded to 15 significant digits and read back: the output times
-/// (k times the snapshot interval) and the fixed step's grid (k dt), so
-/// that either lands on the double 0.3 and not on 3 * 0.1.
-double decimalTime(double t);
-
 struct TimeSettings {
   bool adaptive = false;  ///< Courant condition (the seed's choice) or fixed
   double dt = 1e-3;       ///< fixed step, or the largest adaptive step [s]
   double courant = 0.2;   ///< C in dt = C l0 / u_max
   double dt_min = 1e-7;   ///< an adaptive step below this stops the run [s]
 };
+
+/// t rounded to 15 significant digits and read back: the output times
+/// (k times the snapshot interval) and the fixed step's grid (k dt), so
+/// that either lands on the double 0.3 and not on 3 * 0.1.
+double decimalTime(double t);
 
 /// Physically based checks that stop a diverging run at its first bad step
 /// (before the step reaches the output as ordinary data). 0 switches a check

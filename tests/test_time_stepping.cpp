@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <numeric>
 #include <unistd.h>
@@ -25,12 +24,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Output time k of an interval as the runner computes it (the decimal of
-// k * interval to 15 digits, read back).
-double decimalTime(long k, double interval) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.15g", double(k) * interval);
-  return std::strtod(buf, nullptr);
-}
+// k * interval to 15 digits, read back: core/simulation.hpp).
+double decimalTime(long k, double interval) { return mps2d::decimalTime(double(k) * interval); }
 
 fs::path freshDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("mps2d_test_" + name + "_" + std::to_string(::getpid()));
@@ -163,6 +158,13 @@ TEST(TimeStepping, StepLandsOnTheTargetInEqualSteps) {
   ASSERT_EQ(dts.size(), 3u);
   for (double dt : dts) EXPECT_NEAR(dt, 0.0025 / 3.0, 1e-15);
   EXPECT_EQ(sim.time(), 0.0025);
+  // The fixed step's grid starts again from that target off it, so a
+  // target on the new grid (4 steps on) is reached in whole steps of dt.
+  dts.clear();
+  while (sim.time() < 0.0065) dts.push_back(sim.step(0.0065).dt);
+  ASSERT_EQ(dts.size(), 4u);
+  for (double dt : dts) EXPECT_EQ(dt, 0.001);
+  EXPECT_EQ(sim.time(), 0.0065);
   // No target: the nominal step.
   EXPECT_EQ(sim.step().dt, 0.001);
 }
@@ -273,23 +275,6 @@ TEST(TimeStepping, FreeStepAfterASpreadStepGoesOnFromThere) {
   EXPECT_EQ(sim.step().dt, 0.001);
   EXPECT_NEAR(sim.time(), t + 0.001, 1e-15);
   EXPECT_GT(sim.time(), t);
-}
-
-// A target off the grid (2.5 steps away) is reached by equal spread steps;
-// the grid then starts again from it, and a target on the new grid is
-// reached in whole steps of dt.
-TEST(TimeStepping, FixedStepGridStartsAgainAfterATargetOffIt) {
-  auto d = readScene(validation::dataPath("still_water.ini"), {"time.dt=0.001"});
-  auto b = buildScene(d);
-  Simulation& sim = *b.sim;
-  std::vector<double> dts;
-  while (sim.time() < 0.0025) dts.push_back(sim.step(0.0025).dt);
-  ASSERT_EQ(dts.size(), 3u);
-  dts.clear();
-  while (sim.time() < 0.0065) dts.push_back(sim.step(0.0065).dt);
-  ASSERT_EQ(dts.size(), 4u);
-  for (double dt : dts) EXPECT_EQ(dt, 0.001);
-  EXPECT_EQ(sim.time(), 0.0065);
 }
 
 namespace {
