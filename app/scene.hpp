@@ -67,12 +67,16 @@ struct ParticleEstimate {
   std::vector<std::pair<std::string, double>> parts;  ///< "tank.main", count
   double bytes = 0.0;                                 ///< total * kBytesPerParticle
 };
-/// Peak resident memory per particle. Measured (peak RSS of `mps2d run
-/// data/dambreak_large.ini`, 6 steps, 1 thread, snapshots on): 656 B per
-/// particle between l0 = 0.02 and 0.01 m (7,032 and 24,032 particles), 678 B
-/// between 0.01 and 0.005 m (88,032); rounded up to 1 kB for threads,
-/// bodies and the HDF5 buffers.
-constexpr double kBytesPerParticle = 1000.0;
+/// Peak resident memory per particle. Measured 2026-12-24 (peak RSS of
+/// `mps2d run data/dambreak_large.ini --set domain.l0=L --set
+/// time.end_time=0.006 --set output.snapshot_interval=0.002 --threads 1`,
+/// cg_amg, as `auto` picks it): 47.2, 92.4, 304.4 and 1,118.9 MiB at 7,032,
+/// 24,032, 88,032 and 336,032 particles, that is 2.8, 3.4 and 3.4 kB per
+/// added particle between them and 3.4 kB per particle at the largest; a
+/// second thread added 18 MiB at 88,032. Rounded up to 3.5 kB for bodies
+/// and threads. (The earlier 1 kB was measured before the multigrid solver,
+/// whose hierarchy and kept matrices are most of the difference.)
+constexpr double kBytesPerParticle = 3500.0;
 ParticleEstimate estimateParticles(const SceneDescription& d);
 
 /// The particles, drivers and bodies of a scene, ready to run.

@@ -264,7 +264,7 @@ std::vector<Case> cases() {
       {"resources", "domain.max_particles below the scene's", kStill, R + set("domain.max_particles=1000"), 2,
        {"about 2.81e+03 particles", "domain.max_particles = 1000"}},
       {"resources", "more than the machine's memory", kStill,
-       R + set("domain.l0=1e-5") + set("domain.max_particles=2147483647"), 2, {"2.1e+03 GB of memory", "this machine has"}},
+       R + set("domain.l0=1e-5") + set("domain.max_particles=2147483647"), 2, {"7.35e+03 GB of memory", "this machine has"}},
       {"resources", "domain.max_particles 0", kStill, R + set("domain.max_particles=0"), 2,
        {"domain.max_particles", "must lie in"}},
       {"resources", "--threads 0", kStill, R + "--threads 0", 2, {"--threads = 0", "must lie in [1, "}},
