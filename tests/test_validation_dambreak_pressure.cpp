@@ -7,7 +7,7 @@
 // What is checked, and against what:
 // - the level after the first impact, the mean of P* over t* in [3.5, 5]
 //   (the water piled against the wall, quasi-static): within 10 % of the
-//   experiment's (0.681). Measured 0.688 (l0 = 0.01 m) and 0.696 (0.005 m).
+//   experiment's (0.681). Measured 0.686 (l0 = 0.01 m; 0.688 before the fixed-step grid) and 0.696 (0.005 m).
 //   A solver whose pressure were off by rho g (depth) or whose wall layer
 //   leaked would miss it.
 // - no fall to zero while the sensor is under water: from the impact to
