@@ -71,7 +71,7 @@ struct ParticleEstimate {
 /// `mps2d run data/dambreak_large.ini --set domain.l0=L --set
 /// time.end_time=0.006 --set output.snapshot_interval=0.002 --threads 1`,
 /// cg_amg, as `auto` picks it): 47.2, 92.4, 304.4 and 1,118.9 MiB at 7,032,
-/// 24,032, 88,032 and 336,032 particles, that is 2.8, 3.4 and 3.4 kB per
+/// 24,032, 88,032 and 336,032 particles, that is 2.7, 3.4 and 3.4 kB per
 /// added particle between them and 3.4 kB per particle at the largest; a
 /// second thread added 18 MiB at 88,032. Rounded up to 3.5 kB for bodies
 /// and threads. (The earlier 1 kB was measured before the multigrid solver,
