@@ -37,7 +37,7 @@ void declareDomain(po::options_description& d) {
                     "water lattice points closer than this to a solid particle are not made");
   addOption<int>(d, "domain", "max_particles", 5000000, "",
                  "a scene estimated to make more particles than this is refused before it is built "
-                 "(about 1 kB of memory each)");
+                 "(the memory check counts about 3.5 kB each)");
 }
 
 void declareFluid(po::options_description& d) {

@@ -465,9 +465,10 @@ static bool catchesSigint(pid_t pid) {
   return false;
 }
 
-// SIGINT while a large scene is being built (2.8 million particles: still
-// water at l0 = 0.5 mm, which takes well over a second to build) stops the
-// binary within 2 s with exit 1, says so, and writes nothing.
+// SIGINT while a large scene is being built (about 550,000 particles: still
+// water at l0 = 0.625 mm, which takes over two seconds to build here, and
+// which the memory check estimates at 1.9 GB) stops the binary within 2 s
+// with exit 1, says so, and writes nothing.
 TEST(BadInput, SigintDuringBuildStopsPromptlyAndWritesNothing) {
   TempDir dir;
   const fs::path out = dir.path / "out", err = dir.path / "stderr.txt";
@@ -478,7 +479,7 @@ TEST(BadInput, SigintDuringBuildStopsPromptlyAndWritesNothing) {
     std::freopen(err.c_str(), "w", stderr);
     std::freopen("/dev/null", "w", stdout);
     ::setenv("OMP_WAIT_POLICY", "passive", 1);  // no re-exec (app/wait_policy): one image, one handler
-    ::execl(MPS2D_BINARY, MPS2D_BINARY, "run", scene.c_str(), "--set", "domain.l0=0.0005", "-q", "--threads", "1",
+    ::execl(MPS2D_BINARY, MPS2D_BINARY, "run", scene.c_str(), "--set", "domain.l0=0.000625", "-q", "--threads", "1",
             "-o", out.c_str(), static_cast<char*>(nullptr));
     std::_Exit(127);
   }
