@@ -75,8 +75,9 @@ struct ParticleEstimate {
 /// that is 2.7, 3.4 and 3.4 kB (1000 bytes) per added particle between them
 /// and 3.41 kB per particle at the largest; a second thread added a fixed
 /// 18 MiB at 88,032. Rounded up to 3.5 kB: the check is for scenes of
-/// millions of particles, where the fixed costs no longer count. (The earlier 1 kB was measured before the multigrid solver,
-/// whose hierarchy and kept matrices are most of the difference.)
+/// millions of particles, where the fixed costs no longer count. (The
+/// earlier 1 kB was measured before the multigrid solver, whose hierarchy
+/// and kept matrices are most of the difference.)
 constexpr double kBytesPerParticle = 3500.0;
 ParticleEstimate estimateParticles(const SceneDescription& d);
 
