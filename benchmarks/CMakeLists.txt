@@ -14,12 +14,21 @@ target_include_directories(mps2d_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mps2d>)
 target_link_libraries(mps2d_analysis PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:mps2d_warnings>)
-add_executable(compare_bodies compare_bodies.cpp)
+add_executable(compare_bodies compare_bodies.cpp child_jobs.cpp)
 target_link_libraries(compare_bodies PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(compare_bodies PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Its runs as child processes (--jobs 2) against one after another (--jobs 1):
+# the same table; a failing run and bad input (benchmarks/test_compare_bodies.sh,
+# about 20 s). Label benchmark: the sanitizer stage does not build this program.
+if(BUILD_TESTING AND NOT MPS2D_FUZZ)
+  add_test(NAME compare_bodies_jobs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_bodies.sh $<TARGET_FILE:compare_bodies>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare_bodies_test)
+  set_tests_properties(compare_bodies_jobs PROPERTIES LABELS benchmark TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
 
 # The Table 1 sweep of the flume (seed section 3.2): benchmarks/flume_sweep.cpp.
-add_executable(flume_sweep flume_sweep.cpp)
+add_executable(flume_sweep flume_sweep.cpp child_jobs.cpp)
 target_link_libraries(flume_sweep PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(flume_sweep PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Its split-run-collect path on a coarse sweep, with GNU parallel (skipped,
@@ -36,7 +45,7 @@ endif()
 # its classifier (stability_classify, unit-tested in tests/test_stability_classify.cpp)
 # and benchmarks/plot_stability_map.py.
 target_sources(mps2d_analysis PRIVATE stability_classify.cpp)
-add_executable(stability_map stability_map.cpp)
+add_executable(stability_map stability_map.cpp child_jobs.cpp)
 target_link_libraries(stability_map PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(stability_map PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # A 4-case map at l0 = 0.04 m, 1 s each, end to end (benchmarks/test_stability_map.sh;

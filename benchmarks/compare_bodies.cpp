@@ -5,32 +5,71 @@
 // heave = y, their rates, hydrodynamic force and moment) under OUT/<run>/,
 // a summary table (OUT/summary.csv) and, with --sweep, the error against run
 // time (OUT/sweep.csv). scripts/plot_comparison.py draws the figures.
+// The runs go --jobs at a time, each in a child process of this program
+// (benchmarks/child_jobs.hpp), which writes its roll history beside its run's
+// files for the parent to read back at full precision.
 #include <omp.h>
 
+#include <atomic>
 #include <boost/program_options.hpp>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 #include "app/runner.hpp"
 #include "app/scene.hpp"
-#include "benchmarks/roll_analysis.hpp"
 #include "app/wait_policy.hpp"
+#include "benchmarks/child_jobs.hpp"
 #include "benchmarks/cli.hpp"
+#include "benchmarks/roll_analysis.hpp"
 
 namespace po = boost::program_options;
 using namespace mps2d;
 
 namespace {
 
+// The one piece of process state, as in app/main.cpp: SIGINT or SIGTERM ends
+// each run at the end of its step, its files whole (with --jobs the parent
+// passes SIGTERM on to its children and starts no more).
+std::atomic<bool> g_stop{false};
+extern "C" void onStopSignal(int) { g_stop.store(true); }
+
 struct RunSpec {
   std::string name, model, scheme;  // scheme empty for the passive solid
   double l0 = 0.01, dt = 1e-3;
 };
+
+// What every run shares: the scene, the simulated times, where the output
+// goes, and how many runs go at a time on how many threads.
+struct Plan {
+  std::string scene, out;
+  double duration = 10.0, sweep_duration = 4.0;
+  int jobs = 1, threads = 0;  // threads 0: the process's default (all cores)
+};
+
+const std::vector<RunSpec> kComparison = {{"passive_solid", "passive_solid", ""},
+                                          {"eom_symplectic_euler", "equation_of_motion", "symplectic_euler"},
+                                          {"eom_rk4", "equation_of_motion", "rk4"},
+                                          {"eom_cvode_bdf", "equation_of_motion", "cvode_bdf"}};
+
+// The sweep: each model at three spacings and two steps, the finest last
+// (it is the model's reference).
+const std::vector<std::pair<std::string, std::string>> kSweepModels = {{"passive_solid", ""},
+                                                                       {"equation_of_motion", "rk4"}};
+std::vector<RunSpec> sweepSpecs(const std::string& model, const std::string& scheme) {
+  std::vector<RunSpec> v;
+  for (double l0 : {0.02, 0.01, 0.005})
+    for (double f : {1.0, 0.5})
+      v.push_back({model + "_l0_" + std::to_string(int(std::lround(l0 * 1000))) + "mm_dt" + (f < 1 ? "half" : "full"),
+                   model, scheme, l0, 0.1 * l0 * f});
+  return v;
+}
 
 struct RunResult {
   RunSpec spec;
@@ -38,14 +77,19 @@ struct RunResult {
   RunSummary summary;
 };
 
-RunResult runOne(const std::string& scene, const RunSpec& r, double duration, const std::string& out) {
+std::vector<std::string> overridesOf(const RunSpec& r, double duration) {
   std::vector<std::string> sets = {"body.barge.model=" + r.model, "time.end_time=" + std::to_string(duration),
                                    "domain.l0=" + std::to_string(r.l0), "time.dt=" + std::to_string(r.dt)};
   if (!r.scheme.empty()) sets.push_back("body.barge.integrator.scheme=" + r.scheme);
-  const auto d = readScene(scene, sets);
+  return sets;
+}
+
+RunResult runOne(const std::string& scene, const RunSpec& r, double duration, const std::string& out) {
+  const auto d = readScene(scene, overridesOf(r, duration));
   RunResult res{r, {}, {}};
   RunControl ctl;
   ctl.command_line = "compare_bodies run " + r.name;
+  ctl.stop = &g_stop;
   ctl.on_step = [&](const Simulation& sim, const StepReport& st) {
     res.roll.t.push_back(st.time);
     res.roll.y.push_back(sim.bodies().front()->state().angle);
@@ -56,17 +100,162 @@ RunResult runOne(const std::string& scene, const RunSpec& r, double duration, co
   return res;
 }
 
+// A child's result, beside its run's files: the roll history at full
+// precision (%.17g reads back to the same double) and the summary's fields
+// the tables use.
+std::filesystem::path rollFile(const std::string& base, const RunSpec& r) {
+  return std::filesystem::path(base) / r.name / "compare_bodies_roll.csv";
+}
+std::filesystem::path resultFile(const std::string& base, const RunSpec& r) {
+  return std::filesystem::path(base) / r.name / "compare_bodies_run.txt";
+}
+
+void writeChildResult(const RunResult& res, const std::string& base) {
+  std::filesystem::create_directories(std::filesystem::path(base) / res.spec.name);
+  {
+    std::ofstream f(rollFile(base, res.spec));
+    char line[64];
+    f << "time,theta\n";
+    for (std::size_t k = 0; k < res.roll.t.size(); ++k) {
+      std::snprintf(line, sizeof line, "%.17g,%.17g\n", res.roll.t[k], res.roll.y[k]);
+      f << line;
+    }
+    if (!f) throw std::runtime_error("cannot write " + rollFile(base, res.spec).string());
+  }
+  std::ofstream f(resultFile(base, res.spec));
+  char wall[32];
+  std::snprintf(wall, sizeof wall, "%.17g", res.summary.wall_seconds);
+  f << "completed " << (res.summary.completed ? 1 : 0) << "\nparticles " << res.summary.particles << "\nsteps "
+    << res.summary.steps << "\nwall_seconds " << wall << "\nfailure " << res.summary.failure << "\n";
+  if (!f) throw std::runtime_error("cannot write " + resultFile(base, res.spec).string());
+}
+
+// A child that ended without its result (killed, or failed before its run)
+// counts as a failed run, with the reason and its log named.
+RunResult readChildResult(const RunSpec& r, const std::string& base, const std::filesystem::path& log) {
+  RunResult res{r, {}, {}};
+  std::ifstream f(resultFile(base, r));
+  std::string key;
+  while (f >> key) {
+    if (key == "completed") f >> res.summary.completed;
+    else if (key == "particles") f >> res.summary.particles;
+    else if (key == "steps") f >> res.summary.steps;
+    else if (key == "wall_seconds") f >> res.summary.wall_seconds;
+    else if (key == "failure") {
+      std::getline(f >> std::ws, res.summary.failure);
+    }
+  }
+  if (!std::filesystem::exists(resultFile(base, r))) {
+    res.summary.completed = false;
+    res.summary.failure = g_stop ? "interrupted before the run started or wrote its result"
+                                 : "the run's process ended without a result; see " + log.string();
+    return res;
+  }
+  std::ifstream roll(rollFile(base, r));
+  std::string line;
+  std::getline(roll, line);  // header
+  while (std::getline(roll, line)) {
+    const auto comma = line.find(',');
+    if (comma == std::string::npos) break;
+    res.roll.t.push_back(std::strtod(line.c_str(), nullptr));
+    res.roll.y.push_back(std::strtod(line.c_str() + comma + 1, nullptr));
+  }
+  return res;
+}
+
+std::string exact(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+// The runs of one table, in order: in this process one after another
+// (jobs 1), or as child processes of this program, jobs at a time.
+std::vector<RunResult> runAll(const Plan& plan, const std::vector<RunSpec>& specs, double duration,
+                              const std::string& base) {
+  std::vector<RunResult> runs;
+  if (plan.jobs <= 1) {
+    for (const auto& s : specs) {
+      if (!g_stop) {
+        runs.push_back(runOne(plan.scene, s, duration, base));
+        continue;
+      }
+      runs.push_back({s, {}, {}});  // after SIGINT or SIGTERM no more runs start
+      runs.back().summary.failure = "interrupted before the run started or wrote its result";
+    }
+    return runs;
+  }
+  const int threads = plan.threads > 0 ? plan.threads : 1;
+  std::vector<std::vector<std::string>> args;
+  std::vector<std::filesystem::path> logs;
+  for (const auto& s : specs) {
+    std::filesystem::create_directories(std::filesystem::path(base) / s.name);
+    std::filesystem::remove(rollFile(base, s));  // a result left by an earlier run must not be read
+    std::filesystem::remove(resultFile(base, s));
+    args.push_back({bench::selfExecutable(), "--child", s.name, "--scene", plan.scene, "--out", plan.out,
+                    "--duration", exact(plan.duration), "--sweep-duration", exact(plan.sweep_duration), "--threads",
+                    std::to_string(threads)});
+    logs.push_back(std::filesystem::path(base) / s.name / "log.txt");
+  }
+  std::fprintf(stderr, "compare_bodies: %zu run(s), %d at a time, %d thread(s) each (logs in %s/<run>/log.txt)\n",
+               specs.size(), plan.jobs, threads, base.c_str());
+  bench::runChildren(
+      args, logs, plan.jobs,
+      [&](std::size_t k, pid_t) {
+        std::fprintf(stderr, "running %-24s l0 = %.3f m, dt = %.1e s ...\n", specs[k].name.c_str(), specs[k].l0,
+                     specs[k].dt);
+      },
+      [&](std::size_t k, bool ok) {
+        std::fprintf(stderr, "  %-24s %s\n", specs[k].name.c_str(), ok ? "done" : "FAILED");
+      },
+      &g_stop);
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    runs.push_back(readChildResult(specs[k], base, logs[k]));
+    if (!runs.back().summary.completed)
+      std::fprintf(stderr, "  %s FAILED: %s\n", specs[k].name.c_str(), runs.back().summary.failure.c_str());
+  }
+  return runs;
+}
+
+// --child NAME: one run of either table, its result written for the parent.
+int runChild(const Plan& plan, const std::string& name) {
+  for (const auto& s : kComparison)
+    if (s.name == name) {
+      const auto res = runOne(plan.scene, s, plan.duration, plan.out);
+      writeChildResult(res, plan.out);
+      return res.summary.completed ? 0 : 1;
+    }
+  for (const auto& [model, scheme] : kSweepModels)
+    for (const auto& s : sweepSpecs(model, scheme))
+      if (s.name == name) {
+        const auto res = runOne(plan.scene, s, plan.sweep_duration, plan.out + "/sweep");
+        writeChildResult(res, plan.out + "/sweep");
+        return res.summary.completed ? 0 : 1;
+      }
+  throw InputError("<command line>: --child " + name + ": no run of that name");
+}
+
 double particleStepsPerSecond(const RunSummary& s) {
   return s.wall_seconds > 0 ? double(s.particles) * double(s.steps) / s.wall_seconds : 0.0;
 }
 
-// Fig. 10 figures: window [t_from, end], resampled every h.
-void summarize(const std::vector<RunResult>& runs, double t_from, double duration, const std::string& out) {
+// A run that reached its end time, with a roll history to analyse.
+bool reachedEnd(const RunResult& r, double duration) {
+  return r.summary.completed && r.roll.t.size() >= 2 && r.roll.t.back() >= duration - 1e-6;
+}
+
+// Fig. 10 figures: window [t_from, end], resampled every h. Returns the
+// number of failed runs (their rows say "failed"; with the reference failed
+// the others get no lag or difference).
+int summarize(const std::vector<RunResult>& runs, double t_from, double duration, const std::string& out) {
   const double h = 0.005, forcing = 1.0;
   const auto& ref = runs.front();
-  const auto ref_y = analysis::resample(ref.roll, t_from, duration, h);
+  const bool have_ref = reachedEnd(ref, duration);
+  const auto ref_y = have_ref ? analysis::resample(ref.roll, t_from, duration, h) : std::vector<double>{};
+  int failed = 0;
   std::ofstream csv(out + "/summary.csv");
   if (!csv) throw std::runtime_error("cannot write " + out + "/summary.csv");
+  csv.precision(17);  // every digit: two runs' tables compare number for number
   csv << "run,model,integrator,particles,steps,wall_s,particle_steps_per_s,roll_period_s,roll_amplitude_deg,"
          "modulation_index,lag_vs_" << ref.spec.name << "_s,rms_diff_vs_" << ref.spec.name << "_deg\n";
   std::printf("\nRoll of the barge in the oscillating tank, t in [%.0f, %.0f] s (forcing period %.1f s)\n", t_from,
@@ -74,9 +263,10 @@ void summarize(const std::vector<RunResult>& runs, double t_from, double duratio
   std::printf("%-24s %9s %8s %9s %10s %9s %10s %10s %10s\n", "run", "particles", "wall s", "p-steps/s", "period s",
               "ampl deg", "modulation", "lag s", "rms d deg");
   for (const auto& r : runs) {
-    if (!r.summary.completed || r.roll.t.empty() || r.roll.t.back() < duration - 1e-6) {
+    if (!reachedEnd(r, duration)) {
       std::printf("%-24s FAILED: %s\n", r.spec.name.c_str(), r.summary.failure.c_str());
       csv << r.spec.name << "," << r.spec.model << "," << r.spec.scheme << ",failed\n";
+      ++failed;
       continue;
     }
     const auto y = analysis::resample(r.roll, t_from, duration, h);
@@ -84,8 +274,8 @@ void summarize(const std::vector<RunResult>& runs, double t_from, double duratio
     const auto amps = analysis::amplitudesPerPeriod(y, h, forcing);
     const double amp = analysis::settledAmplitude(amps);
     const double mod = analysis::modulationIndex(amps);
-    const double lag = analysis::phaseLag(ref_y, y, h, 0.5);
-    const double rms = analysis::rmsDifference(ref_y, y);
+    const double lag = have_ref ? analysis::phaseLag(ref_y, y, h, 0.5) : NAN;
+    const double rms = have_ref ? analysis::rmsDifference(ref_y, y) : NAN;
     const double deg = 180.0 / M_PI;
     std::printf("%-24s %9zu %8.1f %9.3g %10.3f %9.3f %10.3f %10.3f %10.3f\n", r.spec.name.c_str(), r.summary.particles,
                 r.summary.wall_seconds, particleStepsPerSecond(r.summary), period, amp * deg, mod, lag, rms * deg);
@@ -93,38 +283,37 @@ void summarize(const std::vector<RunResult>& runs, double t_from, double duratio
         << r.summary.steps << "," << r.summary.wall_seconds << "," << particleStepsPerSecond(r.summary) << ","
         << period << "," << amp * deg << "," << mod << "," << lag << "," << rms * deg << "\n";
   }
-  std::printf("(lag and rms difference against %s; period from the Fourier peak of the roll)\n",
-              ref.spec.name.c_str());
+  std::printf("(lag and rms difference against %s%s; period from the Fourier peak of the roll)\n",
+              ref.spec.name.c_str(), have_ref ? "" : ", which failed: none");
+  if (!csv) throw std::runtime_error("cannot write " + out + "/summary.csv");
+  return failed;
 }
 
 // Error against run time: RMS roll difference against the finest run of the
 // same model (work-precision diagram).
-void sweep(const std::string& scene, double duration, const std::string& out) {
-  const std::vector<std::pair<std::string, std::string>> models = {{"passive_solid", ""},
-                                                                   {"equation_of_motion", "rk4"}};
-  const std::vector<double> l0s = {0.02, 0.01, 0.005};
+int sweep(const Plan& plan) {
+  const double duration = plan.sweep_duration;
+  const std::string& out = plan.out;
   std::ofstream csv(out + "/sweep.csv");
   if (!csv) throw std::runtime_error("cannot write " + out + "/sweep.csv");
+  int failed = 0;
   csv << "model,integrator,l0,dt,particles,steps,wall_s,particle_steps_per_s,rms_error_deg\n";
   std::printf("\nError against run time (%.0f s of the oscillating tank; error = RMS roll difference against the "
               "finest run of the same model)\n",
               duration);
   std::printf("%-20s %7s %9s %9s %9s %11s %12s\n", "model", "l0 m", "dt s", "particles", "wall s", "p-steps/s",
               "error deg");
-  for (const auto& [model, scheme] : models) {
-    std::vector<RunResult> runs;
-    for (double l0 : l0s)
-      for (double f : {1.0, 0.5}) {
-        RunSpec r{model + "_l0_" + std::to_string(int(std::lround(l0 * 1000))) + "mm_dt" + (f < 1 ? "half" : "full"),
-                  model, scheme, l0, 0.1 * l0 * f};
-        runs.push_back(runOne(scene, r, duration, out + "/sweep"));
-      }
+  for (const auto& [model, scheme] : kSweepModels) {
+    const std::vector<RunResult> runs = runAll(plan, sweepSpecs(model, scheme), duration, out + "/sweep");
     const auto& finest = runs.back();
     const double h = 0.005;
-    const auto ref = analysis::resample(finest.roll, 1.0, duration, h);
+    const bool have_ref = reachedEnd(finest, duration);
+    const auto ref = have_ref ? analysis::resample(finest.roll, 1.0, duration, h) : std::vector<double>{};
     for (const auto& r : runs) {
-      const bool ok = r.summary.completed;
-      const double err = ok ? analysis::rmsDifference(ref, analysis::resample(r.roll, 1.0, duration, h)) * 180 / M_PI : NAN;
+      const bool ok = reachedEnd(r, duration);
+      if (!ok) ++failed;
+      const double err =
+          ok && have_ref ? analysis::rmsDifference(ref, analysis::resample(r.roll, 1.0, duration, h)) * 180 / M_PI : NAN;
       std::printf("%-20s %7.3f %9.1e %9zu %9.1f %11.3g %12.4f%s\n", model.c_str(), r.spec.l0, r.spec.dt,
                   r.summary.particles, r.summary.wall_seconds, particleStepsPerSecond(r.summary), err,
                   &r == &finest ? " (reference)" : (ok ? "" : " FAILED"));
@@ -133,40 +322,68 @@ void sweep(const std::string& scene, double duration, const std::string& out) {
           << err << "\n";
     }
   }
+  return failed;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
-  std::string scene = std::string(MPS2D_SOURCE_DIR) + "/data/oscillating_tank.ini", out = "results/compare";
-  double duration = 10.0, sweep_duration = 4.0;
-  int threads = 0;
+  Plan plan;
+  plan.scene = std::string(MPS2D_SOURCE_DIR) + "/data/oscillating_tank.ini";
+  plan.out = "results/compare";
+  int jobs = 0;
+  std::string child;
   po::options_description desc("compare_bodies: passively moving solid vs equations of motion in the oscillating tank");
-  desc.add_options()("help,h", "this help")("scene", po::value(&scene), "scene file (default data/oscillating_tank.ini)")(
-      "out,o", po::value(&out), "output folder (default results/compare)")(
-      "duration", po::value(&duration), "simulated time of each comparison run [s] (default 10)")(
-      "threads", po::value(&threads), "OpenMP threads (default: all)")(
+  desc.add_options()("help,h", "this help")("scene", po::value(&plan.scene), "scene file (default data/oscillating_tank.ini)")(
+      "out,o", po::value(&plan.out), "output folder (default results/compare)")(
+      "duration", po::value(&plan.duration), "simulated time of each comparison run [s] (default 10)")(
+      "threads", po::value(&plan.threads), "OpenMP threads of each run (default: all cores with --jobs 1, else 1)")(
+      "jobs", po::value(&jobs),
+      "runs at a time, each in a child process of its own (default: the cores divided by --threads, so one per core; "
+      "1: one after another in this process). The oscillating tank's 3,362 particles run faster on one thread than "
+      "on two, and a run gives the same numbers at 1 and 2 threads; wall s is each run's own, with the others "
+      "running beside it")(
+      "child", po::value(&child), "(used by --jobs) run only the named run and write its result for the parent")(
       "sweep", "also run the error-against-run-time sweep (l0 = 0.02, 0.01, 0.005 m; two time steps each)")(
       "sweep-only", "run only the sweep")(
-      "sweep-duration", po::value(&sweep_duration), "simulated time of each sweep run [s] (default 4)");
+      "sweep-duration", po::value(&plan.sweep_duration), "simulated time of each sweep run [s] (default 4)");
   po::variables_map vm;
   if (const auto stop = mps2d::bench::parseOptions("compare_bodies", argc, argv, desc, vm)) return *stop;
-  if (threads > 0) omp_set_num_threads(threads);
+  const int cores = omp_get_max_threads();  // before --threads changes it (OMP_NUM_THREADS counts)
   return mps2d::bench::exitCodeOf("compare_bodies", [&]() -> int {
-    std::filesystem::create_directories(out);  // summary.csv and sweep.csv are opened before any run
-    const std::vector<RunSpec> specs = {{"passive_solid", "passive_solid", ""},
-                                        {"eom_symplectic_euler", "equation_of_motion", "symplectic_euler"},
-                                        {"eom_rk4", "equation_of_motion", "rk4"},
-                                        {"eom_cvode_bdf", "equation_of_motion", "cvode_bdf"}};
-    if (!vm.count("sweep-only")) {
-      std::vector<RunResult> runs;
-      for (const auto& s : specs) runs.push_back(runOne(scene, s, duration, out));
-      summarize(runs, std::min(2.0, 0.2 * duration), duration, out);
+    if (plan.threads < 0 || plan.threads > 1024)
+      throw InputError("<command line>: --threads " + std::to_string(plan.threads) + ": must be 1 .. 1024");
+    if (vm.count("jobs") && (jobs < 1 || jobs > 1024))
+      throw InputError("<command line>: --jobs " + std::to_string(jobs) + ": must be 1 .. 1024");
+    plan.jobs = vm.count("jobs") ? jobs : std::max(1, cores / std::max(1, plan.threads));
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
+    if (plan.threads > 0) omp_set_num_threads(plan.threads);
+    if (!child.empty()) return runChild(plan, child);
+    // Every run's scene is read before anything is written: bad input gets
+    // exit 2 and leaves no output folder behind.
+    const bool comparison = !vm.count("sweep-only"), sweeping = vm.count("sweep") || vm.count("sweep-only");
+    if (comparison)
+      for (const auto& s : kComparison) readScene(plan.scene, overridesOf(s, plan.duration));
+    if (sweeping)
+      for (const auto& [model, scheme] : kSweepModels)
+        for (const auto& s : sweepSpecs(model, scheme)) readScene(plan.scene, overridesOf(s, plan.sweep_duration));
+    std::filesystem::create_directories(plan.out);  // summary.csv and sweep.csv are opened before any run
+    int failed = 0;
+    if (comparison) {
+      const auto runs = runAll(plan, kComparison, plan.duration, plan.out);
+      failed += summarize(runs, std::min(2.0, 0.2 * plan.duration), plan.duration, plan.out);
     }
-    if (vm.count("sweep") || vm.count("sweep-only")) sweep(scene, sweep_duration, out);
-    std::printf("\nper-run output under %s/<run>/ ; plots: /usr/bin/python3 scripts/plot_comparison.py %s\n", out.c_str(),
-                out.c_str());
+    if (sweeping) failed += sweep(plan);
+    std::printf("\nper-run output under %s/<run>/ ; plots: /usr/bin/python3 scripts/plot_comparison.py %s\n",
+                plan.out.c_str(), plan.out.c_str());
+    if (failed > 0) {
+      // The tables are written, failed rows marked; the exit code says the comparison is incomplete.
+      std::fprintf(stderr, "compare_bodies: %d run(s) failed (the tables mark them; each run's reason is above)\n",
+                   failed);
+      return 1;
+    }
     return 0;
   });
 }

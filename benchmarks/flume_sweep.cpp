@@ -39,11 +39,7 @@
 // for its height (separateWithAmplitudeDispersion); the body's own
 // reflection would need a gauge pair in front of it (there is only g4) and
 // is not given.
-#include <fcntl.h>
 #include <omp.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -66,14 +62,13 @@
 
 #include "app/runner.hpp"
 #include "app/scene.hpp"
+#include "benchmarks/child_jobs.hpp"
 #include "benchmarks/cli.hpp"
 #include "benchmarks/roll_analysis.hpp"
 #include "benchmarks/grid_convergence.hpp"
 #include "benchmarks/wave_analysis.hpp"
 #include "bodies/restraints.hpp"
 #include "core/wave_theory.hpp"
-
-extern char** environ;
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -1044,7 +1039,7 @@ std::vector<int> parseCases(const std::string& s) {
 int runJobs(const Options& o, const std::vector<int>& cases, int jobs) {
   if (jobs < 1 || jobs > 1024) throw InputError("<command line>: --jobs " + std::to_string(jobs) + ": must be 1 .. 1024");
   for (int k : cases) checkedWindow(o, caseOf(k), caseScene(o, caseOf(k)));  // every case checked before any runs
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const std::string self = bench::selfExecutable();
   std::vector<std::string> common = {self, "--out", o.out, "--duration", exact(o.duration), "--scene-none", o.scene_none,
                                      "--scene-body", o.scene_body};
   if (o.l0 > 0) common.insert(common.end(), {"--l0", exact(o.l0)});
@@ -1057,44 +1052,24 @@ int runJobs(const Options& o, const std::vector<int>& cases, int jobs) {
   common.insert(common.end(), {"--threads", std::to_string(threads)});
   std::fprintf(stderr, "flume_sweep: %zu case(s), %d at a time, %d thread(s) each\n", cases.size(), jobs, threads);
   for (const auto& s : o.sets) common.insert(common.end(), {"--set", s});
-  std::map<pid_t, int> running;
-  std::vector<int> failed;
-  std::size_t next = 0;
-  auto reap = [&] {
-    int status = 0;
-    const pid_t p = waitpid(-1, &status, 0);
-    if (p <= 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-    const int k = running.at(p);
-    running.erase(p);
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    std::fprintf(stderr, "case %d %s (%s/case_%d/log.txt)\n", k, ok ? "done" : "FAILED", o.out.c_str(), k);
-    if (!ok) failed.push_back(k);
-  };
-  while (next < cases.size() || !running.empty()) {
-    if (next < cases.size() && int(running.size()) < jobs) {
-      const int k = cases[next++];
-      const fs::path dir = fs::path(o.out) / ("case_" + std::to_string(k));
-      fs::create_directories(dir);
-      std::vector<std::string> args = common;
-      args.insert(args.end(), {"--case", std::to_string(k)});
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      const std::string log = (dir / "log.txt").string();
-      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, 1, 2);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&fa);
-      if (rc != 0) throw std::runtime_error("cannot start " + self + ": " + std::strerror(rc));
-      running[pid] = k;
-      std::fprintf(stderr, "case %d started (pid %d)\n", k, int(pid));
-    } else {
-      reap();
-    }
+  std::vector<std::vector<std::string>> args;
+  std::vector<fs::path> logs;
+  for (int k : cases) {
+    const fs::path dir = fs::path(o.out) / ("case_" + std::to_string(k));
+    fs::create_directories(dir);
+    args.push_back(common);
+    args.back().insert(args.back().end(), {"--case", std::to_string(k)});
+    logs.push_back(dir / "log.txt");
   }
+  std::vector<int> failed;
+  bench::runChildren(
+      args, logs, jobs,
+      [&](std::size_t i, pid_t pid) { std::fprintf(stderr, "case %d started (pid %d)\n", cases[i], int(pid)); },
+      [&](std::size_t i, bool ok) {
+        const int k = cases[i];
+        std::fprintf(stderr, "case %d %s (%s/case_%d/log.txt)\n", k, ok ? "done" : "FAILED", o.out.c_str(), k);
+        if (!ok) failed.push_back(k);
+      });
   if (!failed.empty()) {
     std::fprintf(stderr, "flume_sweep: %zu case(s) failed:", failed.size());
     for (int k : failed) std::fprintf(stderr, " %d", k);

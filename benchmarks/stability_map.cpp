@@ -24,10 +24,8 @@
 //
 // The body floats at its analytic draft for each density ratio r: bottom at
 // the still-water level minus r H, centre r H below it plus H / 2.
-#include <fcntl.h>
 #include <omp.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -52,11 +50,10 @@
 
 #include "app/runner.hpp"
 #include "app/scene.hpp"
+#include "benchmarks/child_jobs.hpp"
 #include "benchmarks/cli.hpp"
 #include "benchmarks/stability_classify.hpp"
 #include "integrators/registry.hpp"
-
-extern char** environ;
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -415,7 +412,7 @@ void supervise(const Options& o, const std::vector<int>& cases, int jobs) {
     const Case c = caseOf(o, k);
     params[k] = caseParams(o, c, caseScene(o, c));
   }
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const std::string self = bench::selfExecutable();
   std::vector<std::string> common = childArgs(o);
   // Each child gets its share of the cores unless --threads says otherwise.
   const int threads = o.threads > 0 ? o.threads : std::max(1, omp_get_max_threads() / jobs);
@@ -462,19 +459,7 @@ void supervise(const Options& o, const std::vector<int>& cases, int jobs) {
       std::vector<std::string> args = {self};
       args.insert(args.end(), common.begin(), common.end());
       args.insert(args.end(), {"--child", std::to_string(k)});
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      const std::string log = (dir / "log.txt").string();
-      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, 1, 2);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&fa);
-      if (rc != 0) throw std::runtime_error("cannot start " + self + ": " + std::strerror(rc));
-      running[pid] = {k, now()};
+      running[bench::spawnChild(args, dir / "log.txt")] = {k, now()};
       continue;
     }
     int status = 0;
