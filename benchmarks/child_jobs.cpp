@@ -63,7 +63,15 @@ void runChildren(const std::vector<std::vector<std::string>>& args, const std::v
   std::size_t next = 0;
   while ((next < args.size() && !(stop && stop->load())) || !running.empty()) {
     if (next < args.size() && int(running.size()) < jobs && !(stop && stop->load())) {
-      const pid_t pid = spawnChild(args[next], logs[next]);
+      pid_t pid = 0;
+      try {
+        pid = spawnChild(args[next], logs[next]);
+      } catch (...) {
+        // Leave no child writing into the output after the caller has failed.
+        for (const auto& [p, k] : running) kill(p, SIGTERM);
+        for (const auto& [p, k] : running) waitpid(p, nullptr, 0);
+        throw;
+      }
       running[pid] = next;
       started(next, pid);
       ++next;

@@ -10,17 +10,21 @@
 // files for the parent to read back at full precision.
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
-#include <sstream>
+#include <set>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "app/runner.hpp"
 #include "app/scene.hpp"
@@ -51,6 +55,7 @@ struct Plan {
   std::string scene, out;
   double duration = 10.0, sweep_duration = 4.0;
   int jobs = 1, threads = 0;  // threads 0: the process's default (all cores)
+  int sweep_jobs = 1;         // the sweep times its runs: one at a time unless --jobs says
 };
 
 const std::vector<RunSpec> kComparison = {{"passive_solid", "passive_solid", ""},
@@ -89,13 +94,23 @@ RunResult runOne(const std::string& scene, const RunSpec& r, double duration, co
   RunResult res{r, {}, {}};
   RunControl ctl;
   ctl.command_line = "compare_bodies run " + r.name;
+  ctl.overrides = overridesOf(r, duration);  // so that the checkpoint of an interrupted run resumes with mps2d
   ctl.stop = &g_stop;
   ctl.on_step = [&](const Simulation& sim, const StepReport& st) {
     res.roll.t.push_back(st.time);
     res.roll.y.push_back(sim.bodies().front()->state().angle);
   };
   std::fprintf(stderr, "running %-24s l0 = %.3f m, dt = %.1e s ...\n", r.name.c_str(), r.l0, r.dt);
-  res.summary = runScene(d, out + "/" + r.name, ctl);
+  try {
+    res.summary = runScene(d, out + "/" + r.name, ctl);
+  } catch (const InputError&) {
+    throw;  // bad input is the whole comparison's: exit 2
+  } catch (const std::exception& e) {
+    // Interrupted while building, memory, a file that cannot be written: a
+    // failed row like a diverged run, under --jobs 1 and in a child alike.
+    res.summary.completed = false;
+    res.summary.failure = e.what();
+  }
   if (!res.summary.completed) std::fprintf(stderr, "  FAILED: %s\n", res.summary.failure.c_str());
   return res;
 }
@@ -130,26 +145,34 @@ void writeChildResult(const RunResult& res, const std::string& base) {
   if (!f) throw std::runtime_error("cannot write " + resultFile(base, res.spec).string());
 }
 
-// A child that ended without its result (killed, or failed before its run)
-// counts as a failed run, with the reason and its log named.
-RunResult readChildResult(const RunSpec& r, const std::string& base, const std::filesystem::path& log) {
+// A child that ended without its result (killed, or failed before its run),
+// or that failed after writing it, counts as a failed run, with the reason
+// and its log named.
+RunResult readChildResult(const RunSpec& r, const std::string& base, const std::filesystem::path& log, bool started,
+                          bool exited_ok) {
   RunResult res{r, {}, {}};
+  if (!started) {
+    res.summary.failure = "interrupted before the run started";
+    return res;
+  }
   std::ifstream f(resultFile(base, r));
-  std::string key;
-  while (f >> key) {
+  std::set<std::string> seen;  // a result cut short (the child killed while writing it) lacks the last keys
+  for (std::string key; f >> key;) {
     if (key == "completed") f >> res.summary.completed;
     else if (key == "particles") f >> res.summary.particles;
     else if (key == "steps") f >> res.summary.steps;
     else if (key == "wall_seconds") f >> res.summary.wall_seconds;
-    else if (key == "failure") {
-      std::getline(f >> std::ws, res.summary.failure);
-    }
+    else if (key == "failure") std::getline(f >> std::ws, res.summary.failure);
+    seen.insert(key);
   }
-  if (!std::filesystem::exists(resultFile(base, r))) {
+  if (seen != std::set<std::string>{"completed", "particles", "steps", "wall_seconds", "failure"}) {
     res.summary.completed = false;
-    res.summary.failure = g_stop ? "interrupted before the run started or wrote its result"
-                                 : "the run's process ended without a result; see " + log.string();
+    res.summary.failure = "the run's process ended without a whole result; see " + log.string();
     return res;
+  }
+  if (res.summary.completed && !exited_ok) {
+    res.summary.completed = false;
+    res.summary.failure = "the run's process failed after its run; see " + log.string();
   }
   std::ifstream roll(rollFile(base, r));
   std::string line;
@@ -171,17 +194,17 @@ std::string exact(double v) {
 
 // The runs of one table, in order: in this process one after another
 // (jobs 1), or as child processes of this program, jobs at a time.
-std::vector<RunResult> runAll(const Plan& plan, const std::vector<RunSpec>& specs, double duration,
+std::vector<RunResult> runAll(const Plan& plan, int jobs, const std::vector<RunSpec>& specs, double duration,
                               const std::string& base) {
   std::vector<RunResult> runs;
-  if (plan.jobs <= 1) {
+  if (jobs <= 1) {
     for (const auto& s : specs) {
       if (!g_stop) {
         runs.push_back(runOne(plan.scene, s, duration, base));
         continue;
       }
       runs.push_back({s, {}, {}});  // after SIGINT or SIGTERM no more runs start
-      runs.back().summary.failure = "interrupted before the run started or wrote its result";
+      runs.back().summary.failure = "interrupted before the run started";
     }
     return runs;
   }
@@ -198,19 +221,22 @@ std::vector<RunResult> runAll(const Plan& plan, const std::vector<RunSpec>& spec
     logs.push_back(std::filesystem::path(base) / s.name / "log.txt");
   }
   std::fprintf(stderr, "compare_bodies: %zu run(s), %d at a time, %d thread(s) each (logs in %s/<run>/log.txt)\n",
-               specs.size(), plan.jobs, threads, base.c_str());
+               specs.size(), jobs, threads, base.c_str());
+  std::vector<bool> started(specs.size(), false), exited_ok(specs.size(), false);
   bench::runChildren(
-      args, logs, plan.jobs,
+      args, logs, jobs,
       [&](std::size_t k, pid_t) {
+        started[k] = true;
         std::fprintf(stderr, "running %-24s l0 = %.3f m, dt = %.1e s ...\n", specs[k].name.c_str(), specs[k].l0,
                      specs[k].dt);
       },
       [&](std::size_t k, bool ok) {
+        exited_ok[k] = ok;
         std::fprintf(stderr, "  %-24s %s\n", specs[k].name.c_str(), ok ? "done" : "FAILED");
       },
       &g_stop);
   for (std::size_t k = 0; k < specs.size(); ++k) {
-    runs.push_back(readChildResult(specs[k], base, logs[k]));
+    runs.push_back(readChildResult(specs[k], base, logs[k], started[k], exited_ok[k]));
     if (!runs.back().summary.completed)
       std::fprintf(stderr, "  %s FAILED: %s\n", specs[k].name.c_str(), runs.back().summary.failure.c_str());
   }
@@ -304,7 +330,7 @@ int sweep(const Plan& plan) {
   std::printf("%-20s %7s %9s %9s %9s %11s %12s\n", "model", "l0 m", "dt s", "particles", "wall s", "p-steps/s",
               "error deg");
   for (const auto& [model, scheme] : kSweepModels) {
-    const std::vector<RunResult> runs = runAll(plan, sweepSpecs(model, scheme), duration, out + "/sweep");
+    const std::vector<RunResult> runs = runAll(plan, plan.sweep_jobs, sweepSpecs(model, scheme), duration, out + "/sweep");
     const auto& finest = runs.back();
     const double h = 0.005;
     const bool have_ref = reachedEnd(finest, duration);
@@ -316,10 +342,13 @@ int sweep(const Plan& plan) {
           ok && have_ref ? analysis::rmsDifference(ref, analysis::resample(r.roll, 1.0, duration, h)) * 180 / M_PI : NAN;
       std::printf("%-20s %7.3f %9.1e %9zu %9.1f %11.3g %12.4f%s\n", model.c_str(), r.spec.l0, r.spec.dt,
                   r.summary.particles, r.summary.wall_seconds, particleStepsPerSecond(r.summary), err,
-                  &r == &finest ? " (reference)" : (ok ? "" : " FAILED"));
+                  ok ? (&r == &finest ? " (reference)" : "") : (&r == &finest ? " (reference) FAILED" : " FAILED"));
       csv << model << "," << scheme << "," << r.spec.l0 << "," << r.spec.dt << "," << r.summary.particles << ","
-          << r.summary.steps << "," << r.summary.wall_seconds << "," << particleStepsPerSecond(r.summary) << ","
-          << err << "\n";
+          << r.summary.steps << "," << r.summary.wall_seconds << "," << particleStepsPerSecond(r.summary) << ",";
+      if (ok)
+        csv << err << "\n";
+      else
+        csv << "failed\n";
     }
   }
   return failed;
@@ -340,10 +369,10 @@ int main(int argc, char** argv) {
       "duration", po::value(&plan.duration), "simulated time of each comparison run [s] (default 10)")(
       "threads", po::value(&plan.threads), "OpenMP threads of each run (default: all cores with --jobs 1, else 1)")(
       "jobs", po::value(&jobs),
-      "runs at a time, each in a child process of its own (default: the cores divided by --threads, so one per core; "
-      "1: one after another in this process). The oscillating tank's 3,362 particles run faster on one thread than "
-      "on two, and a run gives the same numbers at 1 and 2 threads; wall s is each run's own, with the others "
-      "running beside it")(
+      "runs at a time, each in a child process of its own (default: for the comparison the cores divided by "
+      "--threads, so one per core; for the sweep 1, since its wall times are what it measures; 1: one after another "
+      "in this process). The oscillating tank's 3,362 particles run faster on one thread than on two; wall s is "
+      "each run's own, with the others running beside it")(
       "child", po::value(&child), "(used by --jobs) run only the named run and write its result for the parent")(
       "sweep", "also run the error-against-run-time sweep (l0 = 0.02, 0.01, 0.005 m; two time steps each)")(
       "sweep-only", "run only the sweep")(
@@ -357,6 +386,7 @@ int main(int argc, char** argv) {
     if (vm.count("jobs") && (jobs < 1 || jobs > 1024))
       throw InputError("<command line>: --jobs " + std::to_string(jobs) + ": must be 1 .. 1024");
     plan.jobs = vm.count("jobs") ? jobs : std::max(1, cores / std::max(1, plan.threads));
+    plan.sweep_jobs = vm.count("jobs") ? jobs : 1;
     std::signal(SIGINT, onStopSignal);
     std::signal(SIGTERM, onStopSignal);
     if (plan.threads > 0) omp_set_num_threads(plan.threads);
@@ -372,7 +402,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(plan.out);  // summary.csv and sweep.csv are opened before any run
     int failed = 0;
     if (comparison) {
-      const auto runs = runAll(plan, kComparison, plan.duration, plan.out);
+      const auto runs = runAll(plan, plan.jobs, kComparison, plan.duration, plan.out);
       failed += summarize(runs, std::min(2.0, 0.2 * plan.duration), plan.duration, plan.out);
     }
     if (sweeping) failed += sweep(plan);

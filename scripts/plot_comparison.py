@@ -90,7 +90,7 @@ def error_vs_runtime(out):
     drawn = False
     for model in sorted({r["model"] for r in rows}):
         pts = [(float(r["wall_s"]), float(r["rms_error_deg"]), r["l0"], r["dt"]) for r in rows
-               if r["model"] == model and r["rms_error_deg"] not in ("nan", "") and float(r["rms_error_deg"]) > 0]
+               if r["model"] == model and r["rms_error_deg"] not in ("nan", "", "failed") and float(r["rms_error_deg"]) > 0]
         pts.sort()
         if not pts:
             continue
