@@ -7,9 +7,11 @@
 //   2  bad input: an unknown or malformed option, or an InputError naming
 //      the file, key and value.
 #include <boost/program_options.hpp>
+#include <cstdio>
 #include <exception>
 #include <iostream>
 #include <optional>
+#include <string>
 
 #include "core/options.hpp"  // InputError
 
@@ -50,5 +52,15 @@ int exitCodeOf(const char* program, Work&& work) {
     return 1;
   }
 }
+
+/// x with `digits` significant digits (tables, key=value files).
+inline std::string num(double x, int digits = 12) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, x);
+  return b;
+}
+/// x as text that reads back to the same double (%.17g): what a parent
+/// passes to its child processes and a child writes for its parent.
+inline std::string exact(double x) { return num(x, 17); }
 
 }  // namespace mps2d::bench

@@ -90,11 +90,11 @@ std::vector<std::string> overridesOf(const RunSpec& r, double duration) {
 }
 
 RunResult runOne(const std::string& scene, const RunSpec& r, double duration, const std::string& out) {
-  const auto d = readScene(scene, overridesOf(r, duration));
   RunResult res{r, {}, {}};
   RunControl ctl;
   ctl.command_line = "compare_bodies run " + r.name;
   ctl.overrides = overridesOf(r, duration);  // so that the checkpoint of an interrupted run resumes with mps2d
+  const auto d = readScene(scene, ctl.overrides);
   ctl.stop = &g_stop;
   ctl.on_step = [&](const Simulation& sim, const StepReport& st) {
     res.roll.t.push_back(st.time);
@@ -129,19 +129,15 @@ void writeChildResult(const RunResult& res, const std::string& base) {
   std::filesystem::create_directories(std::filesystem::path(base) / res.spec.name);
   {
     std::ofstream f(rollFile(base, res.spec));
-    char line[64];
     f << "time,theta\n";
-    for (std::size_t k = 0; k < res.roll.t.size(); ++k) {
-      std::snprintf(line, sizeof line, "%.17g,%.17g\n", res.roll.t[k], res.roll.y[k]);
-      f << line;
-    }
+    for (std::size_t k = 0; k < res.roll.t.size(); ++k)
+      f << bench::exact(res.roll.t[k]) << ',' << bench::exact(res.roll.y[k]) << '\n';
     if (!f) throw std::runtime_error("cannot write " + rollFile(base, res.spec).string());
   }
   std::ofstream f(resultFile(base, res.spec));
-  char wall[32];
-  std::snprintf(wall, sizeof wall, "%.17g", res.summary.wall_seconds);
   f << "completed " << (res.summary.completed ? 1 : 0) << "\nparticles " << res.summary.particles << "\nsteps "
-    << res.summary.steps << "\nwall_seconds " << wall << "\nfailure " << res.summary.failure << "\n";
+    << res.summary.steps << "\nwall_seconds " << bench::exact(res.summary.wall_seconds) << "\nfailure "
+    << res.summary.failure << "\n";
   if (!f) throw std::runtime_error("cannot write " + resultFile(base, res.spec).string());
 }
 
@@ -186,12 +182,6 @@ RunResult readChildResult(const RunSpec& r, const std::string& base, const std::
   return res;
 }
 
-std::string exact(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
 // The runs of one table, in order: in this process one after another
 // (jobs 1), or as child processes of this program, jobs at a time.
 std::vector<RunResult> runAll(const Plan& plan, int jobs, const std::vector<RunSpec>& specs, double duration,
@@ -216,8 +206,8 @@ std::vector<RunResult> runAll(const Plan& plan, int jobs, const std::vector<RunS
     std::filesystem::remove(rollFile(base, s));  // a result left by an earlier run must not be read
     std::filesystem::remove(resultFile(base, s));
     args.push_back({bench::selfExecutable(), "--child", s.name, "--scene", plan.scene, "--out", plan.out,
-                    "--duration", exact(plan.duration), "--sweep-duration", exact(plan.sweep_duration), "--threads",
-                    std::to_string(threads)});
+                    "--duration", bench::exact(plan.duration), "--sweep-duration", bench::exact(plan.sweep_duration),
+                    "--threads", std::to_string(threads)});
     logs.push_back(std::filesystem::path(base) / s.name / "log.txt");
   }
   std::fprintf(stderr, "compare_bodies: %zu run(s), %d at a time, %d thread(s) each (logs in %s/<run>/log.txt)\n",
@@ -330,7 +320,7 @@ int sweep(const Plan& plan) {
   std::printf("%-20s %7s %9s %9s %9s %11s %12s\n", "model", "l0 m", "dt s", "particles", "wall s", "p-steps/s",
               "error deg");
   for (const auto& [model, scheme] : kSweepModels) {
-    const std::vector<RunResult> runs = runAll(plan, plan.sweep_jobs, sweepSpecs(model, scheme), duration, out + "/sweep");
+    const auto runs = runAll(plan, plan.sweep_jobs, sweepSpecs(model, scheme), duration, out + "/sweep");
     const auto& finest = runs.back();
     const double h = 0.005;
     const bool have_ref = reachedEnd(finest, duration);
@@ -338,8 +328,9 @@ int sweep(const Plan& plan) {
     for (const auto& r : runs) {
       const bool ok = reachedEnd(r, duration);
       if (!ok) ++failed;
-      const double err =
-          ok && have_ref ? analysis::rmsDifference(ref, analysis::resample(r.roll, 1.0, duration, h)) * 180 / M_PI : NAN;
+      const double err = ok && have_ref
+                             ? analysis::rmsDifference(ref, analysis::resample(r.roll, 1.0, duration, h)) * 180 / M_PI
+                             : NAN;
       std::printf("%-20s %7.3f %9.1e %9zu %9.1f %11.3g %12.4f%s\n", model.c_str(), r.spec.l0, r.spec.dt,
                   r.summary.particles, r.summary.wall_seconds, particleStepsPerSecond(r.summary), err,
                   ok ? (&r == &finest ? " (reference)" : "") : (&r == &finest ? " (reference) FAILED" : " FAILED"));
@@ -364,7 +355,8 @@ int main(int argc, char** argv) {
   int jobs = 0;
   std::string child;
   po::options_description desc("compare_bodies: passively moving solid vs equations of motion in the oscillating tank");
-  desc.add_options()("help,h", "this help")("scene", po::value(&plan.scene), "scene file (default data/oscillating_tank.ini)")(
+  desc.add_options()("help,h", "this help")(
+      "scene", po::value(&plan.scene), "scene file (default data/oscillating_tank.ini)")(
       "out,o", po::value(&plan.out), "output folder (default results/compare)")(
       "duration", po::value(&plan.duration), "simulated time of each comparison run [s] (default 10)")(
       "threads", po::value(&plan.threads), "OpenMP threads of each run (default: all cores with --jobs 1, else 1)")(

@@ -122,12 +122,8 @@ struct Options {
   bool resume = false;         // --case K --resume: continue the case's run from its checkpoint
 };
 
-std::string num(double x, int digits = 12) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*g", digits, x);
-  return b;
-}
-std::string exact(double x) { return num(x, 17); }
+using bench::exact;
+using bench::num;
 
 /// depth on the lattice of spacing l0: itself when a whole number of
 /// spacings, else the nearest multiple.

@@ -76,11 +76,7 @@ struct Interrupted : std::runtime_error {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kG = 9.81;  // [m/s^2] the unit of --kick-g
 
-std::string num(double x, int digits = 12) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*g", digits, x);
-  return b;
-}
+using bench::num;
 
 struct BodyModel {
   std::string model, scheme;  // scheme empty for the passive solid
