@@ -38,6 +38,7 @@ void runChildren(const std::vector<std::vector<std::string>>& args, const std::v
                  const std::function<void(std::size_t, bool)>& done, const std::atomic<bool>* stop) {
   std::map<pid_t, std::size_t> running;
   bool forwarded = false;
+  auto stopped = [&] { return stop && stop->load(); };
   // Waits for one child to end. Without `stop` it blocks; with it, it polls
   // every 20 ms so that the flag is seen (std::signal restarts waitpid).
   auto reap = [&] {
@@ -48,7 +49,7 @@ void runChildren(const std::vector<std::vector<std::string>>& args, const std::v
       if (p < 0 && errno == EINTR) continue;
       if (p < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
       if (p > 0) break;
-      if (stop->load() && !forwarded) {
+      if (stopped() && !forwarded) {
         for (const auto& [pid, k] : running) kill(pid, SIGTERM);
         forwarded = true;
       }
@@ -61,8 +62,8 @@ void runChildren(const std::vector<std::vector<std::string>>& args, const std::v
     done(k, WIFEXITED(status) && WEXITSTATUS(status) == 0);
   };
   std::size_t next = 0;
-  while ((next < args.size() && !(stop && stop->load())) || !running.empty()) {
-    if (next < args.size() && int(running.size()) < jobs && !(stop && stop->load())) {
+  while ((next < args.size() && !stopped()) || !running.empty()) {
+    if (next < args.size() && int(running.size()) < jobs && !stopped()) {
       pid_t pid = 0;
       try {
         pid = spawnChild(args[next], logs[next]);
