@@ -105,13 +105,21 @@ def plot_dambreak(runs, png, title, xlim):
 def plot_held(runs, png):
     fig, ax = plt.subplots(figsize=(9, 4.5))
     t_end = 3.0
+    lo, hi = 0.99, 1.01
     for s, path in runs:
         d = series(path, ["time", "barge_Fy"])
         ax.plot(d["time"], d["barge_Fy"] / WEIGHT, lw=0.6, label=s)
         t_end = max(t_end, d["time"][-1])
+        # The y-range from t >= 1 s only: the start's transient (the water
+        # leaving its lattice) would otherwise flatten the noise being shown.
+        shown = d["barge_Fy"][d["time"] >= 1.0] / WEIGHT
+        if shown.size:
+            lo, hi = min(lo, shown.min()), max(hi, shown.max())
     ax.axhspan(0.99, 1.01, color="0.85", zorder=0, label="goal: +-1 % of the weight")
     ax.axvline(3.0, color="0.5", lw=0.8, ls="--")  # the window (1, 3] s ends, the settled one begins
     ax.set_xlim(1.0, t_end)
+    pad = 0.05 * (hi - lo)
+    ax.set_ylim(lo - pad, hi + pad)
     finish(fig, ax, png, "t [s]", "hull force Fy / weight", "The barge held at its draft in still water (equation of motion)")
 
 
