@@ -19,7 +19,7 @@ target_link_libraries(compare_bodies PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(compare_bodies PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Its runs as child processes (--jobs 2) against one after another (--jobs 1):
 # the same table; a failing run and bad input (benchmarks/test_compare_bodies.sh,
-# about 20 s). Label benchmark: the sanitizer stage does not build this program.
+# about 40 s). Label benchmark: the sanitizer stage does not build this program.
 if(BUILD_TESTING AND NOT MPS2D_FUZZ)
   add_test(NAME compare_bodies_jobs
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_bodies.sh $<TARGET_FILE:compare_bodies>

@@ -6,8 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <stdexcept>
 
@@ -80,6 +82,26 @@ void runChildren(const std::vector<std::vector<std::string>>& args, const std::v
       reap();
     }
   }
+}
+
+void writeKeyValues(const std::filesystem::path& p, const KeyValues& kv) {
+  std::ofstream f(p);
+  for (const auto& [k, v] : kv) {
+    std::string s = v;
+    std::replace(s.begin(), s.end(), '\n', ' ');
+    f << k << "=" << s << "\n";
+  }
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+}
+
+bool readKeyValues(const std::filesystem::path& p, KeyValues& kv) {
+  std::ifstream f(p);
+  if (!f) return false;
+  for (std::string line; std::getline(f, line);) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  return true;
 }
 
 }  // namespace mps2d::bench

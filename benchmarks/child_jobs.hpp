@@ -10,6 +10,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,5 +33,15 @@ pid_t spawnChild(std::vector<std::string> args, const std::filesystem::path& log
 void runChildren(const std::vector<std::vector<std::string>>& args, const std::vector<std::filesystem::path>& logs,
                  int jobs, const std::function<void(std::size_t, pid_t)>& started,
                  const std::function<void(std::size_t, bool)>& done, const std::atomic<bool>* stop = nullptr);
+
+/// The files a parent and its children pass results in: one key=value a line,
+/// a value's newlines written as spaces.
+using KeyValues = std::map<std::string, std::string>;
+/// Writes `kv` to `p` (made or truncated). Throws std::runtime_error if it
+/// cannot be written.
+void writeKeyValues(const std::filesystem::path& p, const KeyValues& kv);
+/// Adds the pairs of `p` to `kv`; false if `p` cannot be read. A line
+/// without '=' (one cut short) is skipped.
+bool readKeyValues(const std::filesystem::path& p, KeyValues& kv);
 
 }  // namespace mps2d::bench

@@ -20,7 +20,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -134,11 +133,11 @@ void writeChildResult(const RunResult& res, const std::string& base) {
       f << bench::exact(res.roll.t[k]) << ',' << bench::exact(res.roll.y[k]) << '\n';
     if (!f) throw std::runtime_error("cannot write " + rollFile(base, res.spec).string());
   }
-  std::ofstream f(resultFile(base, res.spec));
-  f << "completed " << (res.summary.completed ? 1 : 0) << "\nparticles " << res.summary.particles << "\nsteps "
-    << res.summary.steps << "\nwall_seconds " << bench::exact(res.summary.wall_seconds) << "\nfailure "
-    << res.summary.failure << "\n";
-  if (!f) throw std::runtime_error("cannot write " + resultFile(base, res.spec).string());
+  bench::writeKeyValues(resultFile(base, res.spec), {{"completed", res.summary.completed ? "1" : "0"},
+                                                     {"particles", std::to_string(res.summary.particles)},
+                                                     {"steps", std::to_string(res.summary.steps)},
+                                                     {"wall_seconds", bench::exact(res.summary.wall_seconds)},
+                                                     {"failure", res.summary.failure}});
 }
 
 // A child that ended without its result (killed, or failed before its run),
@@ -151,21 +150,19 @@ RunResult readChildResult(const RunSpec& r, const std::string& base, const std::
     res.summary.failure = "interrupted before the run started";
     return res;
   }
-  std::ifstream f(resultFile(base, r));
-  std::set<std::string> seen;  // a result cut short (the child killed while writing it) lacks the last keys
-  for (std::string key; f >> key;) {
-    if (key == "completed") f >> res.summary.completed;
-    else if (key == "particles") f >> res.summary.particles;
-    else if (key == "steps") f >> res.summary.steps;
-    else if (key == "wall_seconds") f >> res.summary.wall_seconds;
-    else if (key == "failure") std::getline(f >> std::ws, res.summary.failure);
-    seen.insert(key);
-  }
-  if (seen != std::set<std::string>{"completed", "particles", "steps", "wall_seconds", "failure"}) {
-    res.summary.completed = false;
-    res.summary.failure = "the run's process ended without a whole result; see " + log.string();
-    return res;
-  }
+  bench::KeyValues kv;
+  bench::readKeyValues(resultFile(base, r), kv);
+  // A result cut short (the child killed while writing it) lacks the last keys.
+  for (const char* key : {"completed", "particles", "steps", "wall_seconds", "failure"})
+    if (!kv.count(key)) {
+      res.summary.failure = "the run's process ended without a whole result; see " + log.string();
+      return res;
+    }
+  res.summary.completed = kv["completed"] == "1";
+  res.summary.particles = std::strtoull(kv["particles"].c_str(), nullptr, 10);
+  res.summary.steps = std::strtol(kv["steps"].c_str(), nullptr, 10);
+  res.summary.wall_seconds = std::strtod(kv["wall_seconds"].c_str(), nullptr);
+  res.summary.failure = kv["failure"];
   if (res.summary.completed && !exited_ok) {
     res.summary.completed = false;
     res.summary.failure = "the run's process failed after its run; see " + log.string();

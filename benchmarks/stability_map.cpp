@@ -263,27 +263,9 @@ CaseScene caseScene(const Options& o, const Case& c) {
 
 // ------------------------------------------------------------ files
 
-using KeyValues = std::map<std::string, std::string>;
-
-void writeKeyValues(const fs::path& p, const KeyValues& kv) {
-  std::ofstream f(p);
-  for (const auto& [k, v] : kv) {
-    std::string s = v;
-    std::replace(s.begin(), s.end(), '\n', ' ');
-    f << k << "=" << s << "\n";
-  }
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-}
-
-bool readKeyValues(const fs::path& p, KeyValues& kv) {
-  std::ifstream f(p);
-  if (!f) return false;
-  for (std::string line; std::getline(f, line);) {
-    const auto eq = line.find('=');
-    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
-  }
-  return true;
-}
+using bench::KeyValues;
+using bench::readKeyValues;
+using bench::writeKeyValues;
 
 double dbl(const KeyValues& kv, const std::string& k) {
   const auto it = kv.find(k);

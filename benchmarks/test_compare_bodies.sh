@@ -52,7 +52,7 @@ diff "$work/serial2.cut" "$work/serial.cut" > /dev/null ||
 # A sweep run as a child: found by name, run for --sweep-duration under OUT/sweep.
 "$cb" --child passive_solid_l0_20mm_dtfull --sweep-duration 0.05 --threads 1 --out "$work/child" > /dev/null 2>&1 ||
   fail "a sweep run as --child exited $?"
-grep -q "^completed 1$" "$work/child/sweep/passive_solid_l0_20mm_dtfull/compare_bodies_run.txt" ||
+grep -q "^completed=1$" "$work/child/sweep/passive_solid_l0_20mm_dtfull/compare_bodies_run.txt" ||
   fail "the sweep child wrote no completed result"
 [ "$(tail -1 "$work/child/sweep/passive_solid_l0_20mm_dtfull/compare_bodies_roll.csv" | cut -d, -f1)" = 0.050000000000000003 ] ||
   fail "the sweep child did not run to --sweep-duration 0.05"
