@@ -3,12 +3,14 @@
 // interrupted), 2 bad input. Bad input is refused before any work: the
 // command line, the scene (scene.cpp) and the output folder are checked
 // before a particle is made, so a refused run leaves nothing behind.
+#include <fcntl.h>
 #include <omp.h>
 #include <stdlib.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include <iostream>
 #include <thread>
 
+#include "app/output_folder.hpp"
 #include "app/run_checkpoint.hpp"
 #include "app/runner.hpp"
 #include "app/scene.hpp"
@@ -28,8 +31,40 @@ namespace {
 namespace fs = std::filesystem;
 namespace po = boost::program_options;
 
-std::atomic<bool> g_stop{false};  // the one piece of process state: a signal handler can reach nothing else
-extern "C" void onSignal(int) { g_stop.store(true); }
+// The process state a signal handler can reach (it can reach nothing else):
+// a stop request and the signal that made it.
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+extern "C" void onSignal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+
+/// From here a signal stops the work at the next step (building the scene
+/// polls the flag too), and a closed pipe or terminal never kills the run:
+/// a write to it fails, and progress that cannot be written is dropped.
+void installSignalHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+/// A closed standard stream (`2>&-`) would hand its descriptor to the next
+/// file opened, and progress lines would land in the results: such a stream
+/// is pointed at /dev/null instead.
+void openStandardStreams() {
+  for (int fd = 0; fd <= 2; ++fd)
+    if (::fcntl(fd, F_GETFD) == -1 && errno == EBADF) {
+      const int n = ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+      if (n >= 0 && n != fd) {
+        ::dup2(n, fd);
+        ::close(n);
+      }
+    }
+}
 
 const char* kUsage =
     "mps2d: 2-D MPS solver for free-surface flow around floating bodies\n"
@@ -54,54 +89,13 @@ const char* kRunUsage =
 /// near 100000); the bound leaves room for oversubscription tests.
 int maxThreads() { return std::max(1024, 4 * static_cast<int>(std::thread::hardware_concurrency())); }
 
-/// Refuses an output folder that cannot be made or written: a path through a
-/// regular file, a folder where files cannot be created (/proc, read-only),
-/// run files that exist as folders. Probes by creating and removing a
-/// temporary entry, so nothing is left behind.
-void checkOutputFolder(const fs::path& outdir, const std::string& stem) {
-  const std::string name = outdir.string();
-  std::error_code ec;
-  fs::path dir = fs::absolute(outdir, ec);
-  if (ec) throw mps2d::InputError("-o " + name + ": not a usable path: " + ec.message());
-  fs::path existing = dir;
-  while (!fs::exists(existing, ec) && existing.has_relative_path()) existing = existing.parent_path();
-  if (!fs::is_directory(existing, ec)) {
-    if (existing == dir) throw mps2d::InputError("-o " + name + ": exists and is not a folder");
-    throw mps2d::InputError("-o " + name + ": " + existing.string() + " is a file, not a folder; the output folder cannot be made under it");
-  }
-  // The probe: a folder where the output folder is to be made, a file where it exists.
-  std::string probe = (existing / ".mps2d-probe-XXXXXX").string();
-  const bool made = existing == dir ? [&] {
-    const int fd = ::mkstemp(probe.data());
-    if (fd < 0) return false;
-    ::close(fd);
-    ::unlink(probe.c_str());
-    return true;
-  }() : [&] {
-    if (!::mkdtemp(probe.data())) return false;
-    ::rmdir(probe.c_str());
-    return true;
-  }();
-  if (!made)
-    throw mps2d::InputError("-o " + name + ": cannot " + (existing == dir ? "write files in " : "make a folder in ") +
-                            existing.string() + ": " + std::strerror(errno));
-  if (existing != dir) return;
-  for (const char* suffix : {".h5", ".xdmf", "_series.csv"}) {
-    const fs::path f = dir / (stem + suffix);
-    if (fs::exists(f, ec) && !fs::is_regular_file(f, ec))
-      throw mps2d::InputError("-o " + name + ": " + f.string() + " exists and is not a regular file");
-    if (fs::exists(f, ec) && ::access(f.c_str(), W_OK) != 0)
-      throw mps2d::InputError("-o " + name + ": " + f.string() + " exists and cannot be overwritten: " +
-                              std::strerror(errno));
-  }
-}
-
 struct RunArgs {
   std::string scene, outdir;
   std::vector<std::string> sets;
   std::string resume;  ///< OUTDIR (or its checkpoint) to continue; empty: a new run
   int threads = 0;  ///< 0: not given (OMP_NUM_THREADS or all cores)
   bool quiet = false;
+  bool overwrite = false;  ///< replace a run already in OUTDIR
 };
 
 /// The options of `mps2d run` (the scene is positional and not listed).
@@ -110,9 +104,26 @@ void declareRunOptions(po::options_description& visible, po::options_description
       "resume", po::value<std::string>(&a.resume), "continue the run in OUTDIR from its checkpoint")(
       "set", po::value<std::vector<std::string>>(&a.sets)->composing(),
       "override a scene key, section.key=value (repeatable)")(
+      "overwrite", po::bool_switch(&a.overwrite), "replace a run (finished or interrupted) already in OUTDIR")(
       "threads", po::value<int>(&a.threads), "OpenMP threads, 1 or more (default: OMP_NUM_THREADS or all cores)")(
       "quiet,q", po::bool_switch(&a.quiet), "no progress on stderr (on a terminal one line rewritten each second; otherwise a line every 5 %)")("help,h", "this help");
   hidden.add_options()("scene", po::value<std::string>(&a.scene), "scene file (optional with --resume)");
+}
+
+/// OMP_NUM_THREADS as OpenMP defines it: positive integers, comma-separated
+/// (one per nesting level), blanks around them allowed.
+bool validThreadList(const std::string& v) {
+  std::size_t i = 0, items = 0;
+  while (true) {
+    while (i < v.size() && std::isspace(static_cast<unsigned char>(v[i]))) ++i;
+    const std::size_t start = i;
+    while (i < v.size() && std::isdigit(static_cast<unsigned char>(v[i]))) ++i;
+    if (i == start || std::stoull(v.substr(start, std::min<std::size_t>(i - start, 18))) == 0) return false;
+    ++items;
+    while (i < v.size() && std::isspace(static_cast<unsigned char>(v[i]))) ++i;
+    if (i == v.size()) return items > 0;
+    if (v[i++] != ',') return false;
+  }
 }
 
 /// Throws InputError for a thread count outside 1 .. maxThreads().
@@ -121,9 +132,37 @@ void checkThreads(const RunArgs& a, bool given) {
   if (given && (a.threads < 1 || a.threads > hi))
     throw mps2d::InputError("<command line>: --threads = " + std::to_string(a.threads) + ": must lie in [1, " +
                             std::to_string(hi) + "] (leave it out for OMP_NUM_THREADS or all cores)");
-  if (!given && omp_get_max_threads() > hi)
+  if (given) return;
+  // libgomp ignores a value it cannot read and runs on every core without a
+  // word; the run would not be the one asked for.
+  if (const char* env = std::getenv("OMP_NUM_THREADS"); env && !validThreadList(env))
+    throw mps2d::InputError(std::string("OMP_NUM_THREADS = '") + env +
+                            "': not a thread count (a whole number from 1, or a comma-separated list of them); "
+                            "unset it, or give --threads N");
+  if (omp_get_max_threads() > hi)
     throw mps2d::InputError("OMP_NUM_THREADS = " + std::to_string(omp_get_max_threads()) + ": must lie in [1, " +
                             std::to_string(hi) + "]");
+}
+
+/// The run's summary on stdout, how it ended on stderr; the exit code.
+int report(const mps2d::RunSummary& s) {
+  const char* how = s.completed ? "completed" : s.interrupted ? "interrupted" : "FAILED";
+  std::printf("%s: %ld steps to t = %.6g s, %zu particles, %.2f s wall (%.3g particle-steps/s), %ld CG iterations "
+              "(%s)\n",
+              how, s.steps, s.sim_time, s.particles, s.wall_seconds,
+              s.wall_seconds > 0 ? double(s.particles) * double(s.steps) / s.wall_seconds : 0.0, s.cg_iterations,
+              s.linear_solver.empty() ? "no pressure solve" : s.linear_solver.c_str());
+  std::printf("output: %s\n        %s\n        %s\n", s.h5.c_str(), s.xdmf.c_str(), s.csv.c_str());
+  std::fflush(stdout);
+  if (!s.courant_warning.empty())
+    std::cerr << "mps2d: warning: " << s.courant_warning << " (largest " << s.fixed_step_courant << " l0 per step)\n";
+  if (s.completed) return 0;
+  if (s.interrupted)
+    std::cerr << "mps2d: " << s.failure << "\n";
+  else
+    std::cerr << "mps2d: run failed " << s.failure << "\n"
+              << "mps2d: results up to the failure are kept in " << s.h5 << "\n";
+  return 1;
 }
 
 int runCommand(int argc, char** argv) {
@@ -151,38 +190,32 @@ int runCommand(int argc, char** argv) {
   }
   std::string cmd;
   for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(argv[i]);
-  // From here a signal stops the work: building the scene polls it, and so
-  // does the run loop.
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  installSignalHandlers();
   try {
     checkThreads(a, vm.count("threads") > 0);
     if (vm.count("threads")) omp_set_num_threads(a.threads);
+    if (vm.count("output") && a.outdir.empty())
+      throw mps2d::InputError("<command line>: -o '': the output folder must be named (leave -o out for out/SCENE)");
+    if (a.overwrite && !a.resume.empty())
+      throw mps2d::InputError("<command line>: --overwrite and --resume contradict each other: --resume continues the "
+                              "run in its folder, --overwrite replaces it");
     const auto d = a.resume.empty() ? mps2d::readScene(a.scene, a.sets)
                                     : mps2d::resumeScene(a.scene, a.resume, a.sets, a.outdir);
     if (a.outdir.empty()) a.outdir = "out/" + fs::path(a.scene).stem().string();
-    checkOutputFolder(a.outdir, d.output.stem);
+    mps2d::OutputFolder::check(a.outdir, d.output.stem);
+    mps2d::OutputFolder folder(a.outdir, d.output.stem, !a.resume.empty(), a.overwrite,
+                               mps2d::estimateParticles(d).total);
     mps2d::RunControl ctl;
     ctl.progress = !a.quiet;
     ctl.stop = &g_stop;
+    ctl.stop_signal = &g_signal;
+    ctl.release_reserve = [&folder] { return folder.releaseReserve(); };
     ctl.command_line = "mps2d " + cmd;
     ctl.overrides = a.sets;
     ctl.resume = !a.resume.empty();
     const auto s = mps2d::runScene(d, a.outdir, ctl);
-    std::printf("%s: %ld steps to t = %.6g s, %zu particles, %.2f s wall (%.3g particle-steps/s), %ld CG iterations "
-                "(%s)\n",
-                s.completed ? "completed" : "FAILED", s.steps, s.sim_time, s.particles, s.wall_seconds,
-                s.wall_seconds > 0 ? double(s.particles) * double(s.steps) / s.wall_seconds : 0.0, s.cg_iterations,
-                s.linear_solver.empty() ? "no pressure solve" : s.linear_solver.c_str());
-    std::printf("output: %s\n        %s\n        %s\n", s.h5.c_str(), s.xdmf.c_str(), s.csv.c_str());
-    if (!s.courant_warning.empty())
-      std::cerr << "mps2d: warning: " << s.courant_warning << " (largest " << s.fixed_step_courant << " l0 per step)\n";
-    if (!s.completed) {
-      std::cerr << "mps2d: run failed " << s.failure << "\n"
-                << "mps2d: results up to the failure are kept in " << s.h5 << "\n";
-      return 1;
-    }
-    return 0;
+    folder.keep();
+    return report(s);
   } catch (const mps2d::InputError& e) {
     std::cerr << "mps2d: bad input: " << e.what() << "\n";
     return 2;
@@ -220,6 +253,7 @@ const Command kCommands[] = {{"run", runCommand}, {"options", optionsCommand}};
 }  // namespace
 
 int main(int argc, char** argv) {
+  openStandardStreams();
   mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
   if (argc < 2) {
     std::cerr << kUsage;

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <stdexcept>
 #include <sstream>
 
 #include "app/run_checkpoint.hpp"
@@ -222,6 +224,150 @@ RunWriter reopenOutput(const std::filesystem::path& outdir, const std::string& s
   }
 }
 
+/// A run stopped by RunControl::stop; what() says when, why and how to continue.
+struct RunInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string signalName(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT (Ctrl-C)";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP (the terminal or session closed)";
+    default: return "signal " + std::to_string(sig);
+  }
+}
+
+/// "T s (step N)", T to 6 significant digits.
+std::string whenText(const Simulation& sim) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g s (step %ld)", sim.time(), sim.stepCount());
+  return buf;
+}
+
+std::string interruptionText(const RunControl& ctl, const Simulation& sim, const std::filesystem::path& cp,
+                             const std::filesystem::path& outdir) {
+  const int sig = ctl.stop_signal ? ctl.stop_signal->load() : 0;
+  return "interrupted by " + (sig ? signalName(sig) : std::string("the user")) + " at t = " + whenText(sim) +
+         "; checkpoint " + cp.string() + " written; continue with: mps2d run --resume " + outdir.string();
+}
+
+/// One step; an integrator or body failure (e.g. CVODE's step limit) is a
+/// failed run like any other: it says when, the results are kept.
+StepReport stepOrFail(Simulation& sim, double target) {
+  try {
+    return sim.step(target);
+  } catch (const SimulationError&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::ostringstream m;
+    m << "at t = " << sim.time() << " s (step " << sim.stepCount() + 1 << "): " << e.what();
+    throw SimulationError(m.str());
+  }
+}
+
+/// What a run needs to record how it ended.
+struct Ending {
+  RunWriter& out;
+  const Simulation& sim;
+  const RunControl& ctl;
+  std::filesystem::path checkpoint, outdir;
+  std::function<void()> take_checkpoint;  ///< flushes `out`, then writes the checkpoint
+  bool& checkpoint_at_end;                ///< a checkpoint of the current state exists
+};
+
+/// The reason a write failed, in a line: a full disk said as such, else the
+/// first error of the writer's message (HDF5's stack is long).
+std::string writeFailureText(const std::string& what, const std::filesystem::path& outdir) {
+  if (what.find("No space left on device") != std::string::npos || what.find("errno = 28") != std::string::npos)
+    return "the disk holding " + outdir.string() + " is full (No space left on device)";
+  if (what.find("Disk quota exceeded") != std::string::npos)
+    return "the disk quota of " + outdir.string() + " is exceeded";
+  const auto cut = what.find("; ");
+  return cut == std::string::npos || cut > 300 ? what.substr(0, 300) : what.substr(0, cut);
+}
+
+/// After writing the results failed: gives the reserved space back, writes
+/// a checkpoint of the state (when `resumable`) or at least flushes what
+/// the writer holds, and records the status. Returns the message.
+std::string salvage(Ending& e, const std::string& what, bool resumable) {
+  if (e.ctl.release_reserve) e.ctl.release_reserve();
+  std::string msg = "cannot write the results at t = " + whenText(e.sim) + ": " + writeFailureText(what, e.outdir);
+  bool resume = false;
+  if (resumable) {
+    try {
+      // HDF5 1.10 fails the first flush after a failed one (its metadata
+      // cache is left half-switched: "slist not empty") and completes the
+      // next, so the checkpoint, which flushes first, gets three tries.
+      for (int tries = 1; !e.checkpoint_at_end; ++tries) {
+        try {
+          e.take_checkpoint();
+        } catch (const std::exception&) {
+          if (tries == 3) throw;
+        }
+      }
+      msg += "; the results up to here and the checkpoint " + e.checkpoint.string() +
+             " are written: make room, then continue with: mps2d run --resume " + e.outdir.string();
+      resume = true;
+    } catch (const std::exception& c) {
+      std::error_code ec;
+      msg += "; no checkpoint could be written (" + writeFailureText(c.what(), e.outdir) + ")";
+      if (std::filesystem::exists(e.checkpoint, ec))
+        msg += "; the earlier checkpoint " + e.checkpoint.string() + " is kept: make room, then continue from it with: mps2d run --resume " + e.outdir.string();
+    }
+  }
+  if (!resume) {
+    try {
+      e.out.flush();
+    } catch (const std::exception&) {
+      msg += "; the last results could not be flushed";
+    }
+  }
+  try {
+    e.out.setAttribute("status", "failed: " + msg);
+  } catch (const std::exception&) {
+    msg += "; the file's status could not be recorded";
+  }
+  return msg;
+}
+
+/// Records how a run that did not complete ended: for a failed one the
+/// state at the failure (marked as such), then the status. A write failure
+/// on the way is salvaged like one in the loop.
+void recordEnd(Ending& e, const std::string& status, const std::string& failed_state, RunSummary& sum) {
+  try {
+    if (!failed_state.empty()) {
+      try {
+        e.out.writeSnapshot(e.sim.time(), e.sim.stepCount(), e.sim.particles(), failed_state);
+      } catch (const std::logic_error&) {
+        // A state that cannot be written as a snapshot (ids no longer a
+        // permutation) is not written; the status still says why.
+      }
+    }
+    e.out.setAttribute("status", status);
+  } catch (const std::exception& w) {
+    sum.failure += "; then " + salvage(e, w.what(), sum.interrupted);
+  }
+}
+
+/// The closing attributes and close(); a failure here loses no result (the
+/// status is already on disk) and is reported, not thrown.
+void closeOutput(RunWriter& out, const RunSummary& sum, const RunControl& ctl) {
+  try {
+    out.setNumberAttribute("wall_seconds", sum.wall_seconds);
+    // This invocation's share (a resumed run's earlier part is not counted).
+    out.setNumberAttribute("write_seconds", out.writeSeconds());
+    out.close();
+  } catch (const std::exception&) {
+    if (ctl.release_reserve) ctl.release_reserve();
+    try {
+      out.close();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "mps2d: warning: closing the results failed: %.300s\n", e.what());
+    }
+  }
+}
+
 }  // namespace
 
 RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outdir, const RunControl& ctl) {
@@ -256,66 +402,87 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
     out.writeSnapshot(sim.time(), 0, sim.particles());
   }
   sum.cg_iterations = loop.cg_iterations;
+  bool checkpoint_at_end = false;  // a checkpoint of the state the run stopped in
   auto takeCheckpoint = [&] {
     loop.cg_iterations = sum.cg_iterations;
     checkpoint.write(sim, out, loop, omp_get_wtime());
+    checkpoint_at_end = true;
   };
   Progress progress(ctl.progress, sim.time(), sim.stepCount(), sim.particles().size());
   double& next_snapshot = loop.next_snapshot;  // a checkpoint carries it
   StepReport last;
+  // The outputs of the step just taken, written in order. A write that fails
+  // leaves the rest pending; the checkpoint after a failure first completes
+  // them, so that it holds the loop's state after the whole step.
+  struct {
+    bool row = false, snapshot = false;
+  } pending;
+  auto writePending = [&] {
+    if (pending.row) {
+      pending.row = false;  // appendSeries takes the row before it can fail
+      out.appendSeries(seriesRow(built, last, counts));
+    }
+    if (pending.snapshot) {
+      const std::size_t had = out.snapshotCount();
+      auto done = [&] {
+        pending.snapshot = false;
+        while (next_snapshot <= sim.time()) next_snapshot = snapshotTime(std::lround(next_snapshot / interval) + 1);
+      };
+      try {
+        out.writeSnapshot(sim.time(), last.step, sim.particles());
+      } catch (const std::runtime_error&) {
+        if (out.snapshotCount() > had) done();  // written, its flush failed
+        throw;
+      }
+      done();
+    }
+  };
+  auto checkpointAfterFailure = [&] {
+    writePending();
+    takeCheckpoint();
+  };
+  Ending ending{out, sim, ctl, checkpoint.path(), outdir, checkpointAfterFailure, checkpoint_at_end};
   try {
     while (sim.time() < d.end_time) {
+      checkpoint_at_end = false;
       if (ctl.stop && ctl.stop->load()) {
         takeCheckpoint();
-        throw SimulationError("interrupted by the user at t = " + std::to_string(sim.time()) + " s (checkpoint " +
-                              checkpoint.path().string() + "; continue with: mps2d run --resume " + outdir.string() + ")");
+        throw RunInterrupted(interruptionText(ctl, sim, checkpoint.path(), outdir));
       }
       const double target = std::min(next_snapshot, d.end_time);
-      try {
-        last = sim.step(target);
-      } catch (const SimulationError&) {
-        throw;
-      } catch (const std::exception& e) {
-        // An integrator or body failure (e.g. CVODE's step limit) is a failed
-        // run like any other: say when, keep the results, set the status.
-        std::ostringstream m;
-        m << "at t = " << sim.time() << " s (step " << sim.stepCount() + 1 << "): " << e.what();
-        throw SimulationError(m.str());
-      }
+      last = stepOrFail(sim, target);
       sum.cg_iterations += last.pressure.iterations;
       if (!d.sim.time.adaptive) noteFixedStepCourant(sim, last, d.sim, sum);
       const bool at_snapshot = sim.time() == target;
-      if (last.step % d.output.series_every == 0 || at_snapshot) out.appendSeries(seriesRow(built, last, counts));
-      if (at_snapshot) {
-        out.writeSnapshot(sim.time(), last.step, sim.particles());
-        while (next_snapshot <= sim.time()) next_snapshot = snapshotTime(std::lround(next_snapshot / interval) + 1);
-      }
+      pending = {last.step % d.output.series_every == 0 || at_snapshot, at_snapshot};
+      writePending();
       if (checkpoint.due(sim.time(), omp_get_wtime())) takeCheckpoint();
       if (ctl.on_step) ctl.on_step(sim, last);
       progress.update(last, d.end_time);
     }
-    sum.completed = true;
     out.setAttribute("status", "completed");
+    sum.completed = true;
     checkpoint.remove();
+  } catch (const RunInterrupted& e) {
+    sum.interrupted = true;
+    sum.failure = e.what();
+    recordEnd(ending, "interrupted: " + sum.failure, "", sum);
   } catch (const SimulationError& e) {
     sum.failure = e.what();
     // Keep the state at the failure for diagnosis, marked as such, then
     // record why.
-    try {
-      out.writeSnapshot(sim.time(), sim.stepCount(), sim.particles(), e.what());
-    } catch (...) {
-    }
-    out.setAttribute("status", std::string("failed: ") + e.what());
+    recordEnd(ending, std::string("failed: ") + e.what(), e.what(), sum);
+  } catch (const std::exception& e) {
+    // Writing the results failed (a full disk, a lost device): the
+    // simulation is sound, so keep what can be kept and make it resumable.
+    sum.failure = salvage(ending, e.what(), true);
   }
   sum.steps = sim.stepCount();
   sum.linear_solver = sim.pressureSolver().linearSolverInUse();
   sum.sim_time = sim.time();
   sum.wall_seconds = omp_get_wtime() - t0 + loop.wall_seconds;
   sum.phases = sim.phaseTimes();
-  out.setNumberAttribute("wall_seconds", sum.wall_seconds);
-  // This invocation's share (a resumed run's earlier part is not counted).
-  out.setNumberAttribute("write_seconds", out.writeSeconds());
-  out.close();
+  closeOutput(out, sum, ctl);
   return sum;
 }
 

@@ -13,6 +13,13 @@ namespace mps2d {
 struct RunControl {
   bool progress = false;                   ///< progress line on stderr
   const std::atomic<bool>* stop = nullptr; ///< set (e.g. by SIGINT) to stop after the current step
+  /// The signal that set `stop` (SIGINT, SIGTERM, SIGHUP), for the message
+  /// and the status; null or 0: a stop asked for by the caller.
+  const std::atomic<int>* stop_signal = nullptr;
+  /// Gives reserved disk space back (app/output_folder.hpp) when writing the
+  /// results fails, so the run can still flush, checkpoint and record its
+  /// end; may be empty. Returns false if nothing was reserved any more.
+  std::function<bool()> release_reserve;
   std::string command_line;
   /// The --set overrides of the command line (stored in checkpoints).
   std::vector<std::string> overrides;
@@ -25,6 +32,9 @@ struct RunControl {
 
 struct RunSummary {
   bool completed = false;
+  /// Stopped by ctl.stop (a signal): the run is resumable from its
+  /// checkpoint; `failure` says when, by what, and how to continue.
+  bool interrupted = false;
   std::string failure;  ///< empty when completed
   long steps = 0;
   double sim_time = 0.0;
@@ -42,7 +52,11 @@ struct RunSummary {
 };
 
 /// Builds and runs; every result written up to a failure is kept and the
-/// file's `status` attribute says how the run ended. Writes the checkpoint
+/// file's `status` attribute says how the run ended: "completed",
+/// "interrupted: ..." or "failed: ...". When the results themselves cannot
+/// be written (a full disk), the run stops, gives back ctl.release_reserve's
+/// space, flushes what it has and writes a checkpoint if it can, and says so
+/// in `failure`; it never ends with the status "running". Writes the checkpoint
 /// OUTDIR/STEM.checkpoint at the output.checkpoint_* intervals and when
 /// ctl.stop is set, and removes it when the run completes. With ctl.resume
 /// it continues from that checkpoint, appending to the run's files; a

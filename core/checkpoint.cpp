@@ -105,8 +105,12 @@ void Checkpoint::write(const fs::path& path) const {
 
   fs::path tmp = path;
   tmp += ".tmp";
+  // A failed write (a full disk) leaves no temporary file behind: the
+  // previous checkpoint, if any, stays the one to resume from.
   auto bad = [&](const std::string& what) {
-    throw CheckpointError("checkpoint '" + path.string() + "': cannot " + what + ": " + errnoText());
+    const std::string why = errnoText();
+    ::unlink(tmp.c_str());
+    throw CheckpointError("checkpoint '" + path.string() + "': cannot " + what + ": " + why);
   };
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) bad("create '" + tmp.string() + "'");

@@ -687,8 +687,11 @@ void RunWriter::Impl::writeCsvPending() {
   if (!csv_pending.empty()) {
     errno = 0;
     const std::size_t w = std::fwrite(csv_pending.data(), 1, csv_pending.size(), csv_file.get());
-    if (w != csv_pending.size())
-      throw std::runtime_error("RunWriter: cannot write CSV file '" + csv.string() + "': " + errnoText(errno));
+    if (w != csv_pending.size()) {
+      const std::string why = errnoText(errno);
+      csv_pending.erase(0, w);  // what the stream took stays taken: a retry (space freed) writes only the rest
+      throw std::runtime_error("RunWriter: cannot write CSV file '" + csv.string() + "': " + why);
+    }
     csv_pending.clear();
   }
   errno = 0;
@@ -796,12 +799,20 @@ void RunWriter::Impl::writeXdmf() {
     errno = 0;
     const bool ok = std::fwrite(x.data(), 1, x.size(), f.get()) == x.size();
     const int e = errno;
-    if (!ok || std::fclose(f.release()) != 0)
-      throw std::runtime_error("RunWriter: cannot write XDMF file '" + tmp.string() + "': " + errnoText(ok ? errno : e));
+    if (!ok || std::fclose(f.release()) != 0) {
+      const std::string why = errnoText(ok ? errno : e);
+      std::error_code ignored;
+      fs::remove(tmp, ignored);  // the previous index stays whole; no half-written file is left
+      throw std::runtime_error("RunWriter: cannot write XDMF file '" + tmp.string() + "': " + why);
+    }
   }
   std::error_code ec;
   fs::rename(tmp, xdmf, ec);
-  if (ec) throw std::runtime_error("RunWriter: cannot rename '" + tmp.string() + "' to '" + xdmf.string() + "': " + ec.message());
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("RunWriter: cannot rename '" + tmp.string() + "' to '" + xdmf.string() + "': " + ec.message());
+  }
 }
 
 void RunWriter::Impl::closeHandles() {
@@ -974,6 +985,10 @@ void RunWriter::writeSnapshot(double time, long step, const Particles& p, const 
     }
     w.appendSnapshotIndex(time, step);
   } catch (const std::runtime_error& e) {
+    // No half-made snapshot stays: the group goes and its index is free
+    // again, so the same snapshot can be written once space is made.
+    H5Ldelete(w.snapshots_group.get(), name.c_str(), H5P_DEFAULT);
+    --w.next_snapshot;
     throw std::runtime_error(std::string(e.what()) + " (file '" + w.h5.string() + "')");
   }
   w.snaps.push_back({name, time, step, n});
@@ -1034,5 +1049,31 @@ std::size_t RunWriter::seriesRows() const {
 std::size_t RunWriter::snapshotCount() const { return impl_ ? impl_->snaps.size() : 0; }
 
 double RunWriter::writeSeconds() const { return impl_ ? impl_->write_seconds : 0.0; }
+
+}  // namespace mps2d
+
+namespace mps2d {
+
+std::string readRunStatus(const fs::path& h5) {
+  ErrorPrintingOff quiet;
+  try {
+    Hid fapl(checkId(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"), H5Pclose);
+#if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || H5_VERSION_GE(1, 12, 1)
+    checkErr(H5Pset_file_locking(fapl.get(), false, true), "H5Pset_file_locking");
+#endif
+    const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, fapl.get());
+    if (f < 0) return "";
+    Hid file(f, H5Fclose);
+    Hid attr(checkId(H5Aopen(file.get(), "status", H5P_DEFAULT), "H5Aopen status"), H5Aclose);
+    Hid type = vlenStringType();
+    char* text = nullptr;
+    checkErr(H5Aread(attr.get(), type.get(), &text), "H5Aread status");
+    std::string s = text ? text : "";
+    H5free_memory(text);
+    return s;
+  } catch (const std::exception&) {
+    return "";
+  }
+}
 
 }  // namespace mps2d

@@ -240,4 +240,9 @@ class RunWriter {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The root attribute `status` of a run's HDF5 file ("running",
+/// "completed", "failed: ...", "interrupted: ..."); empty if the file
+/// cannot be read as a run's file.
+std::string readRunStatus(const std::filesystem::path& h5);
+
 }  // namespace mps2d
