@@ -103,7 +103,7 @@ void declareRunOptions(po::options_description& visible, po::options_description
   visible.add_options()("output,o", po::value<std::string>(&a.outdir), "output folder (default: out/<scene name>)")(
       "resume", po::value<std::string>(&a.resume), "continue the run in OUTDIR from its checkpoint")(
       "set", po::value<std::vector<std::string>>(&a.sets)->composing(),
-      "override a scene key, section.key=value (repeatable)")(
+      "override a scene key, section.key=value (repeatable; a key given twice takes the last value)")(
       "overwrite", po::bool_switch(&a.overwrite), "replace a run (finished or interrupted) already in OUTDIR")(
       "threads", po::value<int>(&a.threads), "OpenMP threads, 1 or more (default: OMP_NUM_THREADS or all cores)")(
       "quiet,q", po::bool_switch(&a.quiet), "no progress on stderr (on a terminal one line rewritten each second; otherwise a line every 5 %)")("help,h", "this help");
@@ -192,6 +192,7 @@ int runCommand(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(argv[i]);
   installSignalHandlers();
   try {
+    a.sets = mps2d::lastOverrideWins(a.sets);
     checkThreads(a, vm.count("threads") > 0);
     if (vm.count("threads")) omp_set_num_threads(a.threads);
     if (vm.count("output") && a.outdir.empty())

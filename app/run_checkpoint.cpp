@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -135,6 +136,26 @@ StoredScene readStoredScene(const fs::path& checkpoint) {
   }
 }
 
+std::vector<std::string> lastOverrideWins(const std::vector<std::string>& sets) {
+  std::vector<std::string> out;
+  std::map<std::string, std::size_t> at;  // key -> index in out
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) {
+      out.push_back(s);
+      continue;
+    }
+    auto key = s.substr(0, eq);
+    while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
+    const auto [it, fresh] = at.emplace(key, out.size());
+    if (fresh)
+      out.push_back(s);
+    else
+      out[it->second] = s;
+  }
+  return out;
+}
+
 SceneDescription resumeScene(const std::string& scene_file, const fs::path& where, std::vector<std::string>& sets,
                              std::string& outdir) {
   std::error_code ec;
@@ -152,7 +173,7 @@ SceneDescription resumeScene(const std::string& scene_file, const fs::path& wher
   const StoredScene st = readStoredScene(findCheckpoint(where));
   std::vector<std::string> all = st.overrides;
   all.insert(all.end(), sets.begin(), sets.end());
-  sets = all;
+  sets = lastOverrideWins(all);
   return parseScene(st.text, st.path, sets);
 }
 

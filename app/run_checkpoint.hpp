@@ -51,6 +51,12 @@ struct StoredScene {
 };
 StoredScene readStoredScene(const std::filesystem::path& checkpoint);
 
+/// --set overrides with one entry per key: a key given again replaces the
+/// earlier value (on the command line, and a resume's --set over the
+/// overrides stored in the checkpoint), in the place of its first mention.
+/// Entries without '=' are kept for the scene's parser to refuse.
+std::vector<std::string> lastOverrideWins(const std::vector<std::string>& sets);
+
 /// The scene of `mps2d run [SCENE] --resume WHERE [-o OUTDIR] [--set ...]`:
 /// SCENE read with `sets` if given, else the scene stored in the checkpoint
 /// with its original overrides followed by `sets` (which then become the

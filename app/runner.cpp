@@ -279,10 +279,14 @@ struct Ending {
 /// The reason a write failed, in a line: a full disk said as such, else the
 /// first error of the writer's message (HDF5's stack is long).
 std::string writeFailureText(const std::string& what, const std::filesystem::path& outdir) {
+  // The writers name the file in quotes: 'OUTDIR/STEM.h5'.
+  const auto q = what.find('\''), q2 = q == std::string::npos ? q : what.find('\'', q + 1);
+  const std::string file =
+      q2 == std::string::npos ? "" : " (writing " + std::filesystem::path(what.substr(q + 1, q2 - q - 1)).filename().string() + ")";
   if (what.find("No space left on device") != std::string::npos || what.find("errno = 28") != std::string::npos)
-    return "the disk holding " + outdir.string() + " is full (No space left on device)";
+    return "the disk holding " + outdir.string() + " is full" + file;
   if (what.find("Disk quota exceeded") != std::string::npos)
-    return "the disk quota of " + outdir.string() + " is exceeded";
+    return "the disk quota of " + outdir.string() + " is exceeded" + file;
   const auto cut = what.find("; ");
   return cut == std::string::npos || cut > 300 ? what.substr(0, 300) : what.substr(0, cut);
 }
@@ -466,7 +470,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   } catch (const RunInterrupted& e) {
     sum.interrupted = true;
     sum.failure = e.what();
-    recordEnd(ending, "interrupted: " + sum.failure, "", sum);
+    recordEnd(ending, "interrupted: " + sum.failure.substr(sum.failure.find("by ")), "", sum);
   } catch (const SimulationError& e) {
     sum.failure = e.what();
     // Keep the state at the failure for diagnosis, marked as such, then

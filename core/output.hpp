@@ -16,9 +16,12 @@
 //     version               program version, e.g. "mps2d 0.1.0"
 //     command_line          the command line of the run
 //     status                "running" from the moment the file is created; the
-//                           caller sets "completed" or "failed: <reason>".
+//                           caller sets "completed", "failed: <reason>" or
+//                           (mps2d run) "interrupted: by <signal> at t = ...;
+//                           checkpoint ... written; continue with: ...".
 //                           A file still saying "running" after the program
-//                           ended comes from a run that was killed.
+//                           ended comes from a run that was killed (SIGKILL,
+//                           a power cut) or is still going.
 //     resumed               (only in a resumed run) one line per resume:
 //                           "at t = T s (step N): COMMAND LINE"
 //     compression           int32, the deflate level of the datasets (0: none)
