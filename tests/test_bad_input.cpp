@@ -273,6 +273,12 @@ std::vector<Case> cases() {
       {"resources", "--threads 100000", kStill, R + "--threads 100000", 2, {"--threads = 100000", "must lie in"}},
       {"resources", "--threads abc", kStill, R + "--threads abc", 2, {"abc"}},
       {"resources", "OMP_NUM_THREADS=100000", kStill, R, 2, {"OMP_NUM_THREADS = 100000"}, "OMP_NUM_THREADS=100000"},
+      {"resources", "OMP_NUM_THREADS=abc", kStill, R, 2, {"OMP_NUM_THREADS = 'abc'", "not a thread count", "--threads N"},
+       "OMP_NUM_THREADS=abc"},
+      {"resources", "OMP_NUM_THREADS=0", kStill, R, 2, {"OMP_NUM_THREADS = '0'", "not a thread count"},
+       "OMP_NUM_THREADS=0"},
+      {"resources", "OMP_NUM_THREADS=-3", kStill, R, 2, {"OMP_NUM_THREADS = '-3'"}, "OMP_NUM_THREADS=-3"},
+      {"resources", "OMP_NUM_THREADS=2,x", kStill, R, 2, {"OMP_NUM_THREADS = '2,x'"}, "OMP_NUM_THREADS=2,x"},
 
       // -- Files
       {"files", "a directory as the scene", "", "run . -q -o out", 2, {"is a directory, not a scene file"}},
@@ -297,6 +303,26 @@ std::vector<Case> cases() {
        unprivileged(), "mkdir ro && chmod 555 ro"},
       {"files", "-o where STEM.h5 is a folder", kStill, "run scene.ini -q -o o2", 2,
        {"still_water.h5 exists and is not a regular file"}, "", "mkdir -p o2/still_water.h5"},
+      {"files", "-o ''", kStill, "run scene.ini -q -o ''", 2, {"-o ''", "must be named"}},
+      {"files", "-o a dangling symbolic link", kStill, "run scene.ini -q -o link", 2,
+       {"-o link", "is a symbolic link to nowhere", "which does not exist"}, "", "ln -s nowhere link"},
+      {"files", "-o through a dangling symbolic link", kStill, "run scene.ini -q -o link/sub", 2,
+       {"link is a symbolic link to nowhere", "does not exist"}, "", "ln -s nowhere link"},
+      {"files", "an output folder name of 300 characters", kStill, "run scene.ini -q -o " + std::string(300, 'd'), 2,
+       {"characters, past the file system's limit of 255"}},
+      {"files", "an output path of 4100 characters", kStill,
+       "run scene.ini -q -o " + [] {
+         std::string p;
+         for (int i = 0; i < 20; ++i) p += std::string(200, 'd') + "/";
+         return p;
+       }(),
+       2, {"the path of the run's files would be", "past the system's limit of 4095"}},
+      {"files", "output.stem = .", kStill, R + set("output.stem=."), 2, {"output.stem = '.'", "not a usable file name"}},
+      {"files", "output.stem = ..", kStill, R + set("output.stem=.."), 2, {"output.stem = '..'"}},
+      {"files", "output.stem of 250 characters", kStill, R + set("output.stem=" + std::string(250, 's')), 2,
+       {"output.stem: 250 characters, too long", "at most 243"}},
+      {"files", "--overwrite with --resume", kStill, "run scene.ini -q --resume out --overwrite", 2,
+       {"--overwrite and --resume contradict each other"}},
       {"files", "--set with a newline", kStill, R + "--set \"$(printf 'domain.l0=0.01\\n[x]')\"", 2,
        {"must be a single line"}},
       {"files", "--set without '='", kStill, R + "--set foo", 2, {"<command line>", "expected section.key=value"}},
