@@ -8,28 +8,22 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <thread>
 
 #include "app/output_folder.hpp"
-#include "app/run_checkpoint.hpp"
+#include "app/run_command.hpp"
 #include "app/runner.hpp"
 #include "app/scene.hpp"
 #include "mps2d/version.hpp"
 #include "wait_policy.hpp"
 
 namespace {
-
-namespace fs = std::filesystem;
-namespace po = boost::program_options;
 
 // The process state a signal handler can reach (it can reach nothing else):
 // a stop request and the signal that made it.
@@ -78,72 +72,6 @@ const char* kUsage =
     "\n"
     "exit codes: 0 success, 1 the run failed (diverged, CG did not converge, interrupted), 2 bad input\n";
 
-const char* kRunUsage =
-    "usage: mps2d run SCENE.ini [-o OUTDIR] [--set section.key=value ...] [--threads N] [--quiet]\n"
-    "       mps2d run [SCENE.ini] --resume OUTDIR [--threads N] [--quiet]\n"
-    "\n"
-    "Runs the scene and writes OUTDIR/STEM.h5, STEM.xdmf and STEM_series.csv (STEM is output.stem).\n"
-    "exit codes: 0 success, 1 the run failed (diverged, CG did not converge, interrupted), 2 bad input\n";
-
-/// More threads than this is a typing error, not a machine (libgomp crashes
-/// near 100000); the bound leaves room for oversubscription tests.
-int maxThreads() { return std::max(1024, 4 * static_cast<int>(std::thread::hardware_concurrency())); }
-
-struct RunArgs {
-  std::string scene, outdir;
-  std::vector<std::string> sets;
-  std::string resume;  ///< OUTDIR (or its checkpoint) to continue; empty: a new run
-  int threads = 0;  ///< 0: not given (OMP_NUM_THREADS or all cores)
-  bool quiet = false;
-  bool overwrite = false;  ///< replace a run already in OUTDIR
-};
-
-/// The options of `mps2d run` (the scene is positional and not listed).
-void declareRunOptions(po::options_description& visible, po::options_description& hidden, RunArgs& a) {
-  visible.add_options()("output,o", po::value<std::string>(&a.outdir), "output folder (default: out/<scene name>)")(
-      "resume", po::value<std::string>(&a.resume), "continue the run in OUTDIR from its checkpoint")(
-      "set", po::value<std::vector<std::string>>(&a.sets)->composing(),
-      "override a scene key, section.key=value (repeatable; a key given twice takes the last value)")(
-      "overwrite", po::bool_switch(&a.overwrite), "replace a run (finished or interrupted) already in OUTDIR")(
-      "threads", po::value<int>(&a.threads), "OpenMP threads, 1 or more (default: OMP_NUM_THREADS or all cores)")(
-      "quiet,q", po::bool_switch(&a.quiet), "no progress on stderr (on a terminal one line rewritten each second; otherwise a line every 5 %)")("help,h", "this help");
-  hidden.add_options()("scene", po::value<std::string>(&a.scene), "scene file (optional with --resume)");
-}
-
-/// OMP_NUM_THREADS as OpenMP defines it: positive integers, comma-separated
-/// (one per nesting level), blanks around them allowed.
-bool validThreadList(const std::string& v) {
-  std::size_t i = 0, items = 0;
-  while (true) {
-    while (i < v.size() && std::isspace(static_cast<unsigned char>(v[i]))) ++i;
-    const std::size_t start = i;
-    while (i < v.size() && std::isdigit(static_cast<unsigned char>(v[i]))) ++i;
-    if (i == start || std::stoull(v.substr(start, std::min<std::size_t>(i - start, 18))) == 0) return false;
-    ++items;
-    while (i < v.size() && std::isspace(static_cast<unsigned char>(v[i]))) ++i;
-    if (i == v.size()) return items > 0;
-    if (v[i++] != ',') return false;
-  }
-}
-
-/// Throws InputError for a thread count outside 1 .. maxThreads().
-void checkThreads(const RunArgs& a, bool given) {
-  const int hi = maxThreads();
-  if (given && (a.threads < 1 || a.threads > hi))
-    throw mps2d::InputError("<command line>: --threads = " + std::to_string(a.threads) + ": must lie in [1, " +
-                            std::to_string(hi) + "] (leave it out for OMP_NUM_THREADS or all cores)");
-  if (given) return;
-  // libgomp ignores a value it cannot read and runs on every core without a
-  // word; the run would not be the one asked for.
-  if (const char* env = std::getenv("OMP_NUM_THREADS"); env && !validThreadList(env))
-    throw mps2d::InputError(std::string("OMP_NUM_THREADS = '") + env +
-                            "': not a thread count (a whole number from 1, or a comma-separated list of them); "
-                            "unset it, or give --threads N");
-  if (omp_get_max_threads() > hi)
-    throw mps2d::InputError("OMP_NUM_THREADS = " + std::to_string(omp_get_max_threads()) + ": must lie in [1, " +
-                            std::to_string(hi) + "]");
-}
-
 /// The run's summary on stdout, how it ended on stderr; the exit code.
 int report(const mps2d::RunSummary& s) {
   const char* how = s.completed ? "completed" : s.interrupted ? "interrupted" : "FAILED";
@@ -166,44 +94,18 @@ int report(const mps2d::RunSummary& s) {
 }
 
 int runCommand(int argc, char** argv) {
-  RunArgs a;
-  po::options_description visible("options"), hidden, all;
-  declareRunOptions(visible, hidden, a);
-  all.add(visible).add(hidden);
-  po::positional_options_description pos;
-  pos.add("scene", 1);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    if (vm.count("help")) {
-      std::cout << kRunUsage << "\n" << visible;
-      return 0;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "mps2d run: <command line>: " << e.what() << "\n" << kRunUsage << "\n" << visible;
-    return 2;
+  mps2d::ParsedRun p = mps2d::parseRunCommandLine(argc, argv);
+  if (p.exit_code >= 0) {
+    (p.exit_code == 0 ? std::cout : std::cerr) << p.message;
+    return p.exit_code;
   }
-  if (a.scene.empty() && a.resume.empty()) {
-    std::cerr << "mps2d run: <command line>: the scene file is required (or --resume OUTDIR)\n" << kRunUsage;
-    return 2;
-  }
+  mps2d::RunArgs& a = p.args;
   std::string cmd;
   for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(argv[i]);
   installSignalHandlers();
   try {
-    a.sets = mps2d::lastOverrideWins(a.sets);
-    checkThreads(a, vm.count("threads") > 0);
-    if (vm.count("threads")) omp_set_num_threads(a.threads);
-    if (vm.count("output") && a.outdir.empty())
-      throw mps2d::InputError("<command line>: -o '': the output folder must be named (leave -o out for out/SCENE)");
-    if (a.overwrite && !a.resume.empty())
-      throw mps2d::InputError("<command line>: --overwrite and --resume contradict each other: --resume continues the "
-                              "run in its folder, --overwrite replaces it");
-    const auto d = a.resume.empty() ? mps2d::readScene(a.scene, a.sets)
-                                    : mps2d::resumeScene(a.scene, a.resume, a.sets, a.outdir);
-    if (a.outdir.empty()) a.outdir = "out/" + fs::path(a.scene).stem().string();
-    mps2d::OutputFolder::check(a.outdir, d.output.stem);
+    const auto d = mps2d::prepareRun(p);
+    if (p.threads_given) omp_set_num_threads(a.threads);
     mps2d::OutputFolder folder(a.outdir, d.output.stem, !a.resume.empty(), a.overwrite,
                                mps2d::estimateParticles(d).total);
     mps2d::RunControl ctl;

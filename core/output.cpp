@@ -414,7 +414,12 @@ void RunWriter::Impl::create(const fs::path& outdir, const std::string& stem_, c
     writeStringArrayAttr(g.get(), "columns", columns);
     const hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = 1024;
     Hid space = makeSpace(1, &dims, &maxdims);
-    Hid real_dcpl = compressedLayout(1, &chunk, compression), int_dcpl = compressedLayout(1, &chunk, compression);
+    // Uncompressed whatever the level: the last chunk is rewritten as rows
+    // come, and a compressed chunk that grows is moved; HDF5 reuses the
+    // space it leaves after the last flush, where a killed run's file still
+    // points, and the resume would read garbage. A fixed-size chunk is
+    // rewritten in place.
+    Hid real_dcpl = compressedLayout(1, &chunk, 0), int_dcpl = compressedLayout(1, &chunk, 0);
     for (const hid_t dcpl : {real_dcpl.get(), int_dcpl.get()})
       checkErr(H5Pset_chunk(dcpl, 1, &chunk), "H5Pset_chunk");  // also uncompressed: extendible
     const double nan = std::numeric_limits<double>::quiet_NaN();

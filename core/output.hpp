@@ -24,7 +24,8 @@
 //                           a power cut) or is still going.
 //     resumed               (only in a resumed run) one line per resume:
 //                           "at t = T s (step N): COMMAND LINE"
-//     compression           int32, the deflate level of the datasets (0: none)
+//     compression           int32, the deflate level of the snapshot datasets
+//                           (0: none; the series is never compressed)
 //     group_names           1-D array of strings: group_names[g] names the
 //                           particle group g ("tank.main", "block.step",
 //                           "wavemaker.piston", "body.barge"); -1 is free fluid
@@ -148,7 +149,7 @@ struct RunMetadata {
   std::vector<SeriesColumnInfo> series;
   std::vector<std::string> group_names;  ///< group_names[g] names particle group g
   std::vector<BodyMetadata> bodies;
-  /// Deflate level 0..9 of the snapshot and series datasets (0: uncompressed,
+  /// Deflate level 0..9 of the snapshot datasets (0: uncompressed,
   /// contiguous snapshot arrays), with the shuffle filter before deflate.
   int compression = 0;
 };

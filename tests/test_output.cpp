@@ -938,9 +938,13 @@ TEST(RunWriter, CompressionFiltersAndBitIdenticalData) {
       EXPECT_TRUE(ra == rb) << d << " differs between the compressed and the uncompressed file";
       EXPECT_EQ(storageOf(b_id, std::string("/snapshots/000001/") + d).layout, H5D_CONTIGUOUS) << d;
     }
+    // The series is never compressed: its last chunk is rewritten as rows
+    // come, and a compressed chunk that grows moves, leaving space that the
+    // writer reuses after the last flush, where a killed run's file still
+    // points (its resume then reads garbage).
     for (const auto& c : kCountColumns) {
       const std::string path = "/series/" + c;
-      EXPECT_EQ(storageOf(b_id, path).deflate_level, 6) << c;
+      EXPECT_TRUE(storageOf(b_id, path).filters.empty()) << c;
       EXPECT_TRUE(storageOf(a_id, path).filters.empty()) << c;
       EXPECT_TRUE(rawBytes(a_id, path) == rawBytes(b_id, path)) << c;
     }

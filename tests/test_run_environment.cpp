@@ -289,6 +289,9 @@ TEST(RunEnvironment, OneWriterPerFolderAndAKilledRunDoesNotLockIt) {
     EXPECT_TRUE(has(second.err, "another mps2d run (process " + std::to_string(first) + ") is writing to this folder"))
         << second.err;
   }
+  const auto t0 = std::chrono::steady_clock::now();  // the first checkpoint, at t = 0.05 s
+  while (!fs::exists(t.path / "out" / (kStem + ".checkpoint")) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   const Result resume = run(t.path, "run --resume out -q --threads 1");
   EXPECT_EQ(resume.code, 2) << resume.err;
   EXPECT_TRUE(has(resume.err, "another mps2d run")) << resume.err;
@@ -298,7 +301,9 @@ TEST(RunEnvironment, OneWriterPerFolderAndAKilledRunDoesNotLockIt) {
   EXPECT_EQ(csv.find('\0'), std::string::npos) << "NUL bytes in the series";
   expectOnlyRunFiles(t.path / "out", false);
 
-  // SIGKILL leaves the lock file, but not the lock: the run continues.
+  // SIGKILL leaves the lock file, but not the lock: the run continues, and
+  // from the last checkpoint to the same files as a run never stopped.
+  const fs::path straight = straightRun(t.path, " --set output.checkpoint_interval=0.05");
   const pid_t killed = start(t.path, runArgs("killed", {"--set", "output.checkpoint_interval=0.05"}), err);
   waitForRows(t.path / "killed" / (kStem + "_series.csv"), 200);
   ::kill(killed, SIGKILL);
@@ -309,6 +314,8 @@ TEST(RunEnvironment, OneWriterPerFolderAndAKilledRunDoesNotLockIt) {
   const Result resumed = run(t.path, "run --resume killed -q --threads 1");
   EXPECT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_EQ(runStatus(t.path / "killed"), "completed");
+  EXPECT_FALSE(has(resumed.err, "warning")) << resumed.err;
+  mps2d::testing::expectSameOutput(straight, t.path / "killed", kStem);
 }
 
 TEST(RunEnvironment, ANewRunNeverReplacesAnEarlierOneWithoutOverwrite) {
