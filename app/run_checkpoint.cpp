@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <sstream>
 #include <system_error>
@@ -233,10 +234,9 @@ RunLoopState RunCheckpointer::restore(const Checkpoint& c, Simulation& sim, cons
   } catch (const CheckpointError& e) {
     throw InputError(std::string(e.what()) + ": cannot resume from it");
   }
-  std::ostringstream line;
-  line.precision(17);
-  line << "at t = " << sim.time() << " s (step " << sim.stepCount() << "): " << command_line << "\n";
-  s.resume_log += line.str();
+  char at[64];  // the time as a reader wants it; the step number is the exact record
+  std::snprintf(at, sizeof at, "at t = %.9g s (step %ld): ", sim.time(), sim.stepCount());
+  s.resume_log += at + command_line + "\n";
   if (interval_ > 0) next_sim_ = interval_ * (std::floor(sim.time() / interval_ * (1 + 1e-12)) + 1.0);
   return s;
 }

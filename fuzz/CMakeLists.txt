@@ -27,6 +27,19 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/scene.dict
   COMMENT "fuzz dictionary from mps2d options")
 add_custom_target(fuzz_scene_dict ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/scene.dict)
 
+# The command line of `mps2d run` (fuzz/fuzz_command_line.cpp): its arguments
+# and --set values up to the build, seeded by fuzz/command_seeds.
+add_executable(fuzz_command_line fuzz_command_line.cpp)
+target_link_libraries(fuzz_command_line PRIVATE mps2d::app mps2d_warnings)
+target_compile_options(fuzz_command_line PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_command_line PRIVATE -fsanitize=fuzzer)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/command.dict
+  COMMAND ${CMAKE_COMMAND} -DMPS2D=$<TARGET_FILE:mps2d> -DBASE=${CMAKE_CURRENT_SOURCE_DIR}/command.dict
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/command.dict -P ${CMAKE_CURRENT_SOURCE_DIR}/make_dict.cmake
+  DEPENDS mps2d ${CMAKE_CURRENT_SOURCE_DIR}/command.dict ${CMAKE_CURRENT_SOURCE_DIR}/make_dict.cmake
+  COMMENT "command-line fuzz dictionary from mps2d options")
+add_custom_target(fuzz_command_line_dict ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/command.dict)
+
 # Tests (label fuzz; they exist only in a fuzz build):
 # - every saved input of fuzz/regressions runs once and must neither crash
 #   nor throw anything but InputError;
@@ -44,6 +57,14 @@ add_test(NAME fuzz_scene_short
           -dict=${CMAKE_CURRENT_BINARY_DIR}/scene.dict
           -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/
           ${CMAKE_CURRENT_BINARY_DIR}/corpus ${MPS2D_FUZZ_SEED_DIR})
-set_tests_properties(fuzz_scene_regressions fuzz_scene_short PROPERTIES
+set(MPS2D_FUZZ_COMMAND_SECONDS 30 CACHE STRING "length of the ctest command-line fuzz run [s]")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/command_corpus)
+add_test(NAME fuzz_command_line_short
+  COMMAND fuzz_command_line -max_total_time=${MPS2D_FUZZ_COMMAND_SECONDS} -timeout=10 -rss_limit_mb=2048
+          -print_final_stats=1 -dict=${CMAKE_CURRENT_BINARY_DIR}/command.dict
+          -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/
+          ${CMAKE_CURRENT_BINARY_DIR}/command_corpus ${CMAKE_CURRENT_SOURCE_DIR}/command_seeds)
+set_tests_properties(fuzz_scene_regressions fuzz_scene_short fuzz_command_line_short PROPERTIES
   LABELS fuzz ENVIRONMENT "${MPS2D_FUZZ_ENV}")
+set_tests_properties(fuzz_command_line_short PROPERTIES TIMEOUT 300)
 set_tests_properties(fuzz_scene_short PROPERTIES TIMEOUT 600)
