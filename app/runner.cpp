@@ -401,10 +401,6 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
 
   const double t0 = omp_get_wtime();
   const KindCounts counts = countKinds(sim.particles());
-  if (!ctl.resume) {
-    out.appendSeries(seriesRow(built, initialReport(sim), counts));  // row 0: t = 0
-    out.writeSnapshot(sim.time(), 0, sim.particles());
-  }
   sum.cg_iterations = loop.cg_iterations;
   bool checkpoint_at_end = false;  // a checkpoint of the state the run stopped in
   auto takeCheckpoint = [&] {
@@ -446,7 +442,13 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
     takeCheckpoint();
   };
   Ending ending{out, sim, ctl, checkpoint.path(), outdir, checkpointAfterFailure, checkpoint_at_end};
+  bool stepping = false;  // a checkpoint of the state is worth writing (a resume would continue from it)
   try {
+    if (!ctl.resume) {
+      out.appendSeries(seriesRow(built, initialReport(sim), counts));  // row 0: t = 0
+      out.writeSnapshot(sim.time(), 0, sim.particles());
+    }
+    stepping = true;
     while (sim.time() < d.end_time) {
       checkpoint_at_end = false;
       if (ctl.stop && ctl.stop->load()) {
@@ -479,7 +481,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   } catch (const std::exception& e) {
     // Writing the results failed (a full disk, a lost device): the
     // simulation is sound, so keep what can be kept and make it resumable.
-    sum.failure = salvage(ending, e.what(), true);
+    sum.failure = salvage(ending, e.what(), stepping);
   }
   sum.steps = sim.stepCount();
   sum.linear_solver = sim.pressureSolver().linearSolverInUse();
