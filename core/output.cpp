@@ -18,202 +18,23 @@
 #include <system_error>
 #include <utility>
 
+#include "hdf5_support.hpp"
 #include "particles.hpp"
+#include "xdmf.hpp"
 
 namespace mps2d {
 
 namespace fs = std::filesystem;
+using namespace h5;
+using xdmf::SnapshotInfo;
+using xdmf::appendNumber;
+using xdmf::xdmfText;
+using xdmf::xmlEscape;
 
 namespace {
 
 static_assert(sizeof(Vec2) == 2 * sizeof(double), "Vec2 must be two packed doubles");
 static_assert(sizeof(Kind) == sizeof(std::int8_t), "Kind must be stored as int8");
-
-// ---------------------------------------------------------------- HDF5 errors
-
-/// Switches HDF5's automatic error printing off for the lifetime of the guard
-/// and restores the previous handler afterwards.
-class ErrorPrintingOff {
- public:
-  ErrorPrintingOff() {
-    if (H5Eget_auto2(H5E_DEFAULT, &func_, &data_) < 0) {
-      func_ = nullptr;
-      data_ = nullptr;
-    }
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~ErrorPrintingOff() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  ErrorPrintingOff(const ErrorPrintingOff&) = delete;
-  ErrorPrintingOff& operator=(const ErrorPrintingOff&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-herr_t collectError(unsigned /*n*/, const H5E_error2_t* e, void* client) {
-  auto* out = static_cast<std::string*>(client);
-  if (!out->empty()) *out += "; ";
-  if (e->func_name) *out += std::string(e->func_name) + ": ";
-  std::string d = (e->desc && *e->desc) ? e->desc : "error";
-  for (char& c : d)
-    if (c == '\n' || c == '\r') c = ' ';
-  *out += d;
-  return 0;
-}
-
-/// The current HDF5 error stack as one line (outermost call first); clears it.
-std::string h5ErrorText() {
-  std::string s;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collectError, &s);
-  H5Eclear2(H5E_DEFAULT);
-  return s.empty() ? std::string("unknown HDF5 error") : s;
-}
-
-[[noreturn]] void h5fail(const std::string& what) {
-  throw std::runtime_error("RunWriter: " + what + ": " + h5ErrorText());
-}
-
-hid_t checkId(hid_t id, const std::string& what) {
-  if (id < 0) h5fail(what);
-  return id;
-}
-
-void checkErr(herr_t r, const std::string& what) {
-  if (r < 0) h5fail(what);
-}
-
-/// Owning HDF5 identifier.
-class Hid {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Hid() = default;
-  Hid(hid_t id, Closer c) : id_(id), close_(c) {}
-  ~Hid() { reset(); }
-  Hid(Hid&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), close_(o.close_) {}
-  Hid& operator=(Hid&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = std::exchange(o.id_, H5I_INVALID_HID);
-      close_ = o.close_;
-    }
-    return *this;
-  }
-  Hid(const Hid&) = delete;
-  Hid& operator=(const Hid&) = delete;
-
-  hid_t get() const { return id_; }
-  /// Closes; returns the closer's result (0 if nothing was open).
-  herr_t reset() {
-    herr_t r = 0;
-    if (id_ >= 0 && close_) r = close_(id_);
-    id_ = H5I_INVALID_HID;
-    return r;
-  }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  Closer close_ = nullptr;
-};
-
-Hid makeSpace(int rank, const hsize_t* dims, const hsize_t* maxdims = nullptr) {
-  return Hid(checkId(H5Screate_simple(rank, dims, maxdims), "H5Screate_simple"), H5Sclose);
-}
-
-Hid scalarSpace() { return Hid(checkId(H5Screate(H5S_SCALAR), "H5Screate"), H5Sclose); }
-
-Hid vlenStringType() {
-  Hid t(checkId(H5Tcopy(H5T_C_S1), "H5Tcopy"), H5Tclose);
-  checkErr(H5Tset_size(t.get(), H5T_VARIABLE), "H5Tset_size");
-  checkErr(H5Tset_cset(t.get(), H5T_CSET_UTF8), "H5Tset_cset");
-  return t;
-}
-
-/// Creates or replaces a variable-length string attribute on `loc`.
-void deleteAttrIfExists(hid_t loc, const std::string& name);
-
-void writeStringAttr(hid_t loc, const std::string& name, const std::string& value) {
-  const std::string what = "attribute '" + name + "'";
-  deleteAttrIfExists(loc, name);
-  Hid type = vlenStringType();
-  Hid space = scalarSpace();
-  Hid attr(checkId(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                   "H5Acreate2 " + what),
-           H5Aclose);
-  const char* p = value.c_str();
-  checkErr(H5Awrite(attr.get(), type.get(), &p), "H5Awrite " + what);
-}
-
-void writeStringArrayAttr(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
-  const std::string what = "attribute '" + name + "'";
-  deleteAttrIfExists(loc, name);
-  Hid type = vlenStringType();
-  const hsize_t n = values.size();
-  Hid space = makeSpace(1, &n);
-  Hid attr(checkId(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                   "H5Acreate2 " + what),
-           H5Aclose);
-  if (values.empty()) return;  // nothing to write (HDF5 refuses a null buffer)
-  std::vector<const char*> ptrs;
-  for (const auto& v : values) ptrs.push_back(v.c_str());
-  checkErr(H5Awrite(attr.get(), type.get(), ptrs.data()), "H5Awrite " + what);
-}
-
-/// Deletes attribute `name` of `loc` if it exists (so it can be written anew, of any type).
-void deleteAttrIfExists(hid_t loc, const std::string& name) {
-  const std::string what = "attribute '" + name + "'";
-  const htri_t ex = H5Aexists(loc, name.c_str());
-  checkErr(ex < 0 ? -1 : 0, "H5Aexists " + what);
-  if (ex > 0) checkErr(H5Adelete(loc, name.c_str()), "H5Adelete " + what);
-}
-
-template <class T>
-void writeScalarAttr(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, T value) {
-  deleteAttrIfExists(loc, name);
-  Hid space = scalarSpace();
-  Hid attr(checkId(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                   std::string("H5Acreate2 attribute '") + name + "'"),
-           H5Aclose);
-  checkErr(H5Awrite(attr.get(), mem_type, &value), std::string("H5Awrite attribute '") + name + "'");
-}
-
-/// Largest number of rows in one chunk of a compressed snapshot array: 512 KiB
-/// of a double N x 1 array, 1 MiB of an N x 2 one, 64 KiB of an int8 one.
-constexpr hsize_t kSnapshotChunkRows = 65536;
-
-/// Dataset creation properties: shuffle + deflate at `level` on chunks of
-/// `chunk` (rank 1 or 2); the default (contiguous) for level 0.
-Hid compressedLayout(int rank, const hsize_t* chunk, int level) {
-  Hid dcpl(checkId(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate"), H5Pclose);
-  if (level > 0) {
-    checkErr(H5Pset_chunk(dcpl.get(), rank, chunk), "H5Pset_chunk");
-    checkErr(H5Pset_shuffle(dcpl.get()), "H5Pset_shuffle");
-    checkErr(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(level)), "H5Pset_deflate");
-  }
-  return dcpl;
-}
-
-/// Writes a dataset of `rows` (x `cols` if cols > 0) elements with string
-/// attributes `units` and `description`: contiguous, or with compression > 0
-/// chunked (kSnapshotChunkRows rows) and compressed (an empty one stays
-/// contiguous: HDF5 chunks cannot be empty). Returns the open dataset.
-Hid writeArray(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, hsize_t rows, hsize_t cols,
-               const void* data, int compression, const char* units, const char* description) {
-  const hsize_t dims[2] = {rows, cols};
-  const int rank = cols > 0 ? 2 : 1;
-  Hid space = makeSpace(rank, dims);
-  const hsize_t chunk[2] = {std::min(rows, kSnapshotChunkRows), cols};
-  Hid dcpl = compressedLayout(rank, chunk, rows > 0 ? compression : 0);
-  Hid ds(checkId(H5Dcreate2(loc, name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-                 std::string("H5Dcreate2 dataset '") + name + "'"),
-         H5Dclose);
-  if (rows > 0)
-    checkErr(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
-             std::string("H5Dwrite dataset '") + name + "'");
-  writeStringAttr(ds.get(), "units", units);
-  writeStringAttr(ds.get(), "description", description);
-  return ds;
-}
 
 /// Validates a plain HDF5 link name given by the caller (a body or property).
 void validateLinkName(const std::string& n, const std::string& what) {
@@ -224,29 +45,6 @@ void validateLinkName(const std::string& n, const std::string& what) {
 // ---------------------------------------------------------------- text helpers
 
 std::string errnoText(int e) { return std::strerror(e); }
-
-/// printf("%.10g")-like, but independent of the C locale.
-void appendNumber(std::string& out, double v, int precision) {
-  char buf[64];
-  const auto r = precision > 0 ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision)
-                               : std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip
-  out.append(buf, r.ptr);
-}
-
-std::string xmlEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
 
 std::string snapshotName(std::size_t index) {
   char buf[32];
@@ -298,13 +96,6 @@ class WriteTimer {
 
 /// 2^53: doubles up to this are whole numbers exactly as int64.
 constexpr double kLargestExactInteger = 9007199254740992.0;
-
-struct SnapshotInfo {
-  std::string name;
-  double time;
-  long step;
-  std::size_t n;
-};
 
 }  // namespace
 
@@ -495,50 +286,9 @@ namespace {
 
 /// Appends `n` values of `mem_type` to the 1-D extendible dataset `ds` that
 /// holds `len` values now.
-void appendToDataset(hid_t ds, hsize_t len, hsize_t n, hid_t mem_type, const void* data, const std::string& what) {
-  const hsize_t new_len = len + n;
-  Hid mem = makeSpace(1, &n);
-  checkErr(H5Dset_extent(ds, &new_len), "H5Dset_extent " + what);
-  Hid fspace(checkId(H5Dget_space(ds), "H5Dget_space " + what), H5Sclose);
-  checkErr(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &len, nullptr, &n, nullptr), "H5Sselect_hyperslab " + what);
-  checkErr(H5Dwrite(ds, mem_type, mem.get(), fspace.get(), H5P_DEFAULT, data), "H5Dwrite " + what);
-}
-
-/// Length of a 1-D dataset.
-hsize_t datasetLength(hid_t ds, const std::string& what) {
-  Hid sp(checkId(H5Dget_space(ds), "H5Dget_space " + what), H5Sclose);
-  hsize_t len = 0;
-  checkErr(H5Sget_simple_extent_dims(sp.get(), &len, nullptr) < 0 ? -1 : 0, "H5Sget_simple_extent_dims " + what);
-  return len;
-}
-
 }  // namespace
 
 namespace {
-
-std::vector<std::string> readStringArrayAttr(hid_t loc, const std::string& name) {
-  const std::string what = "attribute '" + name + "'";
-  Hid attr(checkId(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "H5Aopen " + what), H5Aclose);
-  Hid space(checkId(H5Aget_space(attr.get()), "H5Aget_space " + what), H5Sclose);
-  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  checkErr(n < 0 ? -1 : 0, "H5Sget_simple_extent_npoints " + what);
-  if (n == 0) return {};
-  Hid type = vlenStringType();
-  std::vector<char*> ptrs(static_cast<std::size_t>(n), nullptr);
-  checkErr(H5Aread(attr.get(), type.get(), ptrs.data()), "H5Aread " + what);
-  std::vector<std::string> out;
-  for (char* p : ptrs) out.emplace_back(p ? p : "");
-  H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptrs.data());
-  return out;
-}
-
-template <class T>
-T readScalarAttr(hid_t loc, const char* name, hid_t mem_type) {
-  Hid attr(checkId(H5Aopen(loc, name, H5P_DEFAULT), std::string("H5Aopen attribute '") + name + "'"), H5Aclose);
-  T v{};
-  checkErr(H5Aread(attr.get(), mem_type, &v), std::string("H5Aread attribute '") + name + "'");
-  return v;
-}
 
 }  // namespace
 
@@ -714,73 +464,6 @@ void RunWriter::Impl::flushData() {
 
 namespace {
 
-// XDMF 3 as read by ParaView's three readers (legacy "XDMF Reader",
-// Xdmf3ReaderS, Xdmf3ReaderT; tests/test_paraview.sh opens the file with each).
-// The Xdmf3 readers need every DataItem typed (an item without NumberType is
-// dropped: "Skipping unrecognized array type [None]") and a Polyvertex
-// topology with its connectivity given (without it they make 0 cells, and the
-// Points representation is blank). The connectivity is the snapshot's `id`
-// dataset: the ids are a permutation of 0..N-1 (writeSnapshot checks), so it
-// makes one vertex cell per particle without a dataset of its own.
-
-/// One snapshot dataset as an XDMF node attribute (cols > 0: N x cols).
-struct XdmfField {
-  const char* name;
-  const char* attribute_type;
-  const char* number_type;
-  int precision;
-  int cols;
-};
-
-// The types of writeSnapshot's datasets. velocity is one 2-component Vector
-// (the legacy reader pads it to 3 components, the Xdmf3 readers keep 2).
-constexpr XdmfField kXdmfFields[] = {
-    {"pressure", "Scalar", "Float", 8, 0},     {"velocity", "Vector", "Float", 8, 2},
-    {"number_density", "Scalar", "Float", 8, 0}, {"kind", "Scalar", "Char", 1, 0},
-    {"free_surface", "Scalar", "UChar", 1, 0},   {"id", "Scalar", "Int", 8, 0},
-    {"group", "Scalar", "Int", 4, 0},
-};
-
-/// `<DataItem>` over the HDF5 dataset `path`, N (x cols) elements.
-void appendHdfItem(std::string& x, const std::string& path, const std::string& n, int cols, const char* number_type,
-                   int precision) {
-  x += "<DataItem Dimensions=\"" + n + (cols > 0 ? " " + std::to_string(cols) : std::string()) + "\" NumberType=\"" +
-       number_type + "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" + path + "</DataItem>";
-}
-
-std::string xdmfText(const std::string& h5name, const std::vector<SnapshotInfo>& snaps) {
-  std::string x;
-  x.reserve(512 + snaps.size() * 2500);
-  x += "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-       "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-       "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
-       "  <Domain>\n"
-       "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (const auto& s : snaps) {
-    const std::string n = std::to_string(s.n);
-    const std::string base = h5name + ":/snapshots/" + s.name + "/";
-    x += "      <Grid Name=\"snapshot_" + s.name + "\" GridType=\"Uniform\">\n        <Time Value=\"";
-    appendNumber(x, s.time, 0);  // shortest round-trip form: reads back as the exact double
-    x += "\"/>\n        <Information Name=\"step\" Value=\"" + std::to_string(s.step) + "\"/>\n";
-    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\" NodesPerElement=\"1\">\n          ";
-    appendHdfItem(x, base + "id", n, 0, "Int", 8);
-    x += "\n        </Topology>\n        <Geometry GeometryType=\"XY\">\n          ";
-    appendHdfItem(x, base + "position", n, 2, "Float", 8);
-    x += "\n        </Geometry>\n";
-    for (const XdmfField& f : kXdmfFields) {
-      x += std::string("        <Attribute Name=\"") + f.name + "\" AttributeType=\"" + f.attribute_type +
-           "\" Center=\"Node\">\n          ";
-      appendHdfItem(x, base + f.name, n, f.cols, f.number_type, f.precision);
-      x += "\n        </Attribute>\n";
-    }
-    x += "      </Grid>\n";
-  }
-  x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  return x;
-}
-
-/// Throws unless p.id is a permutation of 0..N-1, which the XDMF topology
-/// needs (Particles::add numbers particles so and reordering keeps it).
 void requireIdsAreIndices(const Particles& p) {
   std::vector<char> seen(p.size(), 0);
   for (const std::int64_t id : p.id) {
