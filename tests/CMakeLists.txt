@@ -64,6 +64,11 @@ add_test(NAME water_arrangement
 set_tests_properties(water_arrangement PROPERTIES
   LABELS python SKIP_RETURN_CODE 77 TIMEOUT 120 ENVIRONMENT "OMP_NUM_THREADS=1")
 
+# The scene-key reference in docs/scenes.md is generated from `mps2d options`
+# (scripts/options_reference.py); this fails when the page is out of date.
+add_test(NAME docs_options_reference COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/options_reference.py --check --binary $<TARGET_FILE:mps2d> --doc ${PROJECT_SOURCE_DIR}/docs/scenes.md)
+set_tests_properties(docs_options_reference PROPERTIES LABELS unit TIMEOUT 60)
+
 # The XDMF as ParaView reads it, and scripts/render_frames.py, with Debian's
 # pvpython (skipped, exit 77, without it): tests/test_paraview.sh. About 10 s
 # and 30 s; ctest -L paraview runs just these. Not labelled unit: the
