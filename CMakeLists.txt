@@ -47,7 +47,7 @@ if(NOT mps2d_PRIVATE_DEPENDENCIES_FOUND)
   message(FATAL_ERROR "not found:${mps2d_PRIVATE_DEPENDENCIES_MISSING}")
 endif()
 
-# Sanitizers and fuzzing (README "Sanitizers and fuzzing").
+# Sanitizers and fuzzing (docs/validation.md, "Sanitizers and fuzzing").
 #   -DMPS2D_SANITIZE=address,undefined  every target built with -fsanitize=LIST
 #       -fno-omit-frame-pointer; undefined behaviour aborts (no recovery) so a
 #       finding fails its test. GCC or Clang.

@@ -1,6 +1,6 @@
 # libFuzzer targets (configure with CC=clang CXX=clang++ -DMPS2D_FUZZ=ON; the
 # top-level CMakeLists adds -fsanitize=fuzzer-no-link,address,undefined to
-# every library). See the README, "Sanitizers and fuzzing".
+# every library). See docs/validation.md, "Sanitizers and fuzzing".
 add_executable(fuzz_scene fuzz_scene.cpp)
 target_link_libraries(fuzz_scene PRIVATE mps2d::app mps2d_warnings)
 target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer)

@@ -25,7 +25,7 @@ foreach(src ${MPS2D_UNIT_TESTS})
     PROPERTIES LABELS ${label} TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
 
-# The installed package (README "Installing and using mps2d from another
+# The installed package (docs/extending.md, "Installing mps2d and using it from another
 # project"): cmake --install into a fresh prefix, then tests/consumer, a
 # project of its own, is configured with find_package(mps2d 0.1), built
 # against mps2d::app and mps2d::bodies, and run; it registers a body model
