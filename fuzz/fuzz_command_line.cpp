@@ -10,8 +10,9 @@
 //
 // Input format: one argument a line (after "run"); a line "#--scene" ends
 // the arguments, and the bytes after it are written to scene.ini in the
-// fuzzer's own temporary folder, the working directory, so an argument
-// scene.ini names it. The scene reader itself is fuzz_scene's.
+// fuzzer's own temporary folder, which an argument "scene.ini" names. Other
+// paths (-o, --resume) are taken as given: the checks only probe, with a
+// file made and removed at once. The scene reader itself is fuzz_scene's.
 #include <unistd.h>
 
 #include <cstddef>
@@ -31,17 +32,18 @@ namespace {
 constexpr std::size_t kMaxArguments = 64;
 constexpr std::size_t kMaxArgumentBytes = 4096;
 
-/// A folder of its own, the working directory from the first input on, so
-/// that relative -o and --resume paths stay in it.
-void enterScratchFolder() {
-  static bool done = false;
-  if (done) return;
-  char name[] = "/tmp/mps2d_fuzz_command_XXXXXX";
-  if (!::mkdtemp(name) || ::chdir(name) != 0) {
-    std::perror("fuzz_command_line: scratch folder");
-    std::abort();
-  }
-  done = true;
+/// A folder of the fuzzer's own for the scene file. (The working directory
+/// stays: libFuzzer reads its corpus by the paths it was given.)
+const std::string& scratchFolder() {
+  static const std::string dir = [] {
+    char name[] = "/tmp/mps2d_fuzz_command_XXXXXX";
+    if (!::mkdtemp(name)) {
+      std::perror("fuzz_command_line: scratch folder");
+      std::abort();
+    }
+    return std::string(name);
+  }();
+  return dir;
 }
 
 [[noreturn]] void fail(const std::string& why) {
@@ -53,7 +55,7 @@ void enterScratchFolder() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  enterScratchFolder();
+  const std::string scene_path = scratchFolder() + "/scene.ini";
   std::string text(reinterpret_cast<const char*>(data), size);
   std::string scene;
   const std::string marker = "#--scene\n";
@@ -63,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     text.resize(at);
   }
   {
-    std::ofstream f("scene.ini", std::ios::binary | std::ios::trunc);
+    std::ofstream f(scene_path, std::ios::binary | std::ios::trunc);
     f << scene;
   }
   std::vector<std::string> args{"run"};
@@ -71,6 +73,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto e = text.find('\n', b);
     if (e == std::string::npos) e = text.size();
     args.push_back(text.substr(b, std::min(e - b, kMaxArgumentBytes)));
+    if (args.back() == "scene.ini") args.back() = scene_path;
     b = e + 1;
   }
   std::vector<char*> argv;
