@@ -56,6 +56,8 @@ namespace {
 
 const po::variables_map& vmOf(const SceneDescription& d) { return d.vm; }
 
+}  // namespace
+
 waves::PistonMotion motionOf(const SceneDescription& d, const std::string& pre) {
   const auto& vm = vmOf(d);
   const double g = std::abs(d.sim.gravity.y());
@@ -83,7 +85,6 @@ waves::PistonMotion motionOf(const SceneDescription& d, const std::string& pre) 
   return m;
 }
 
-// The absorber's length, period and depth as the scene resolves them.
 double absorberLength(const SceneDescription& d, const OptionSource& src, const std::string& pre) {
   const auto& vm = vmOf(d);
   const double L = getOption<double>(vm, pre, "length");
@@ -99,8 +100,6 @@ double absorberLength(const SceneDescription& d, const OptionSource& src, const 
              "needs a length, or a period and a depth (given here or by the scene's only wavemaker) for one wavelength");
   return defaultAbsorberLength(T, h, std::abs(d.sim.gravity.y()));
 }
-
-}  // namespace
 
 void validate(const SceneDescription& d, const OptionSource& src) {
   const auto& vm = d.vm;

@@ -15,6 +15,7 @@
 #include "core/floating_body.hpp"
 #include "core/options.hpp"
 #include "core/particles.hpp"
+#include "core/wave_theory.hpp"
 
 namespace mps2d {
 
@@ -36,6 +37,15 @@ void validate(const SceneDescription& d, const OptionSource& src);
 /// `group` is the next free group number and is advanced.
 void addWavemakers(const SceneDescription& d, Particles& p, std::int32_t& group,
                    std::vector<std::unique_ptr<KinematicDriver>>& drivers);
+
+/// The motion wavemaker `pre` ("wavemaker.NAME") makes: the stroke by the
+/// Biesel transfer function (times stroke_gain) from wave_height, or the
+/// stroke given, and Madsen's term when second_order.
+waves::PistonMotion motionOf(const SceneDescription& d, const std::string& pre);
+
+/// The length of absorber `pre` ("absorber.NAME") as the scene resolves it:
+/// given, or one wavelength of its (or the only wavemaker's) period and depth.
+double absorberLength(const SceneDescription& d, const OptionSource& src, const std::string& pre);
 
 /// Largest excursion |X| of any wavemaker [m] (for the escape margin).
 double maxWavemakerExcursion(const SceneDescription& d);

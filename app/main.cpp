@@ -160,6 +160,7 @@ int runCommand(int argc, char** argv) {
     if (vm.count("threads")) omp_set_num_threads(a.threads);
     const auto d = a.resume.empty() ? mps2d::readScene(a.scene, a.sets)
                                     : mps2d::resumeScene(a.scene, a.resume, a.sets, a.outdir);
+    for (const auto& w : d.warnings) std::cerr << "mps2d: warning: " << w << "\n";
     if (a.outdir.empty()) a.outdir = "out/" + fs::path(a.scene).stem().string();
     checkOutputFolder(a.outdir, d.output.stem);
     mps2d::RunControl ctl;

@@ -17,8 +17,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Options that only schedule checkpoints: they may change between segments.
-bool schedulesCheckpoints(const std::string& key) { return key.rfind("output.checkpoint_", 0) == 0; }
+// Options that only schedule checkpoints, or only silence a plausibility
+// warning ([checks], app/scene_rules.hpp): they change nothing computed, so
+// they may change between segments (and a checkpoint written before [checks]
+// existed still resumes).
+bool schedulesCheckpoints(const std::string& key) {
+  return key.rfind("output.checkpoint_", 0) == 0 || key.rfind("checks.", 0) == 0;
+}
 
 std::map<std::string, std::string> optionMap(const std::string& text) {
   std::map<std::string, std::string> m;

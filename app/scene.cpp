@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
@@ -15,6 +16,7 @@
 #include "bodies/registry.hpp"
 #include "bodies/rigid_math.hpp"
 #include "flume_scene.hpp"
+#include "scene_rules.hpp"
 #include "core/wall_motion.hpp"
 
 namespace mps2d {
@@ -230,6 +232,7 @@ void declareGlobal(po::options_description& d) {
   declareTime(d);
   declareHealth(d);
   declareOutput(d);
+  rules::declareChecks(d);
 }
 
 /// Raw "key = value" pairs of a config text, in order (no checking).
@@ -252,14 +255,19 @@ std::string valueOf(const std::vector<std::pair<std::string, std::string>>& raw,
   return "";
 }
 
+/// For an unknown key: a sentence saying where the key does belong, or "".
+using UnknownKeyHint = std::function<std::string(const std::string& key)>;
+
 void storeStrict(const std::string& text, const std::string& name, const po::options_description& desc,
-                 po::variables_map& vm) {
+                 po::variables_map& vm, const UnknownKeyHint& hint = {}) {
   const auto raw = rawPairs(text, name);
   std::istringstream in(text);
   try {
     po::store(po::parse_config_file(in, desc, false), vm);
   } catch (const po::unknown_option& e) {
     const std::string key = e.get_option_name();
+    const std::string where = hint ? hint(key) : "";
+    if (!where.empty()) throw InputError(name + ": key '" + key + "' = '" + valueOf(raw, key) + "' " + where);
     throw InputError(name + ": unknown key '" + key + "' = '" + valueOf(raw, key) +
                      "' (run 'mps2d options' for every valid key)");
   } catch (const po::invalid_option_value& e) {
@@ -292,6 +300,49 @@ void checkSceneText(const std::string& text, const std::string& name) {
 
 void checkGeometry(const SceneDescription& d, const OptionSource& src);
 
+/// The series column a section's name goes into, for messages.
+std::string columnExample(const std::string& kind, const std::string& inst) {
+  if (kind == "gauge" || kind == "probe") return "the series column " + kind + "_" + inst;
+  if (kind == "body") return "the series columns " + inst + "_x, " + inst + "_y, ...";
+  return "the particle group " + kind + "." + inst;
+}
+
+/// A section NAME ends up in series column names (gauge_NAME, probe_NAME,
+/// NAME_x: app/runner.cpp seriesLayout), which are HDF5 dataset names and
+/// CSV header fields. RunWriter (core/output.cpp) refuses '/', ',', '"' and
+/// control characters in a column; python/mps2d/io.py splits the CSV header
+/// at ',' and reads a '.' as the old separator; a space or other punctuation
+/// would need quoting wherever the column is named (numpy, shells, ParaView).
+/// Letters, digits, '_' and '-' pass every one of them.
+void checkSectionName(const std::string& kind, const std::string& inst, const std::string& file) {
+  auto allowed = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  };
+  if (!inst.empty() && std::all_of(inst.begin(), inst.end(), allowed)) return;
+  throw InputError(file + ": section [" + kind + "." + inst + "]: the name '" + inst +
+                   "' may hold only letters, digits, '_' and '-' (it names " + columnExample(kind, inst) + ")");
+}
+
+/// A --set that names a section the scene does not have and lacks one of
+/// the section's required keys: almost always a misspelt section name.
+[[noreturn]] void sectionNotInScene(const std::string& set, const std::string& section, const std::string& file,
+                                    const std::vector<std::string>& existing, const std::string& missing_key) {
+  const std::string kind = section.substr(0, section.find('.'));
+  std::string list;
+  for (const auto& e : existing) list += (list.empty() ? "" : ", ") + ("[" + kind + "." + e + "]");
+  throw InputError("<command line>: --set '" + set + "' names the section [" + section + "], which " + file +
+                   " does not have (" + (list.empty() ? "it has no [" + kind + ".NAME] section" : "its [" + kind +
+                   ".NAME] sections: " + list) + "); a --set adds a section only with all of its required keys, "
+                   "and '" + missing_key + "' is not given");
+}
+
+/// The section "KIND.NAME" of a key "KIND.NAME.KEY" ("" when it has no two dots).
+std::string sectionOf(const std::string& key) {
+  const auto dot1 = key.find('.');
+  const auto dot2 = dot1 == std::string::npos ? dot1 : key.find('.', dot1 + 1);
+  return dot2 == std::string::npos ? "" : key.substr(0, dot2);
+}
+
 }  // namespace
 
 std::string SceneDescription::resolvedOptions() const {
@@ -315,6 +366,12 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
     // One override is one line: a newline would smuggle in further keys.
     if (o.find_first_of("\n\r") != std::string::npos)
       throw InputError("<command line>: --set '" + o + "': must be a single line");
+    // Read as a scene line, '#' would start a comment and cut the value
+    // silently (output.stem=a#b would become a).
+    if (o.find('#') != std::string::npos)
+      throw InputError("<command line>: --set '" + o + "': holds '#', which starts a comment in a scene and would "
+                       "cut the value to '" + o.substr(o.find('=') + 1, o.find('#') - o.find('=') - 1) +
+                       "'; no key takes a '#'");
     override_text += o + "\n";
   }
   po::options_description desc("mps2d scene options");
@@ -323,17 +380,31 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   // override of body.NAME.model wins, as for every key).
   const auto raw_file = rawPairs(text, name), raw_over = rawPairs(override_text, "<command line>");
   for (const auto& kv : raw_over) src.command_line_keys.push_back(kv.first);
-  auto collect = [&](const std::vector<std::pair<std::string, std::string>>& raw) {
+  // Sections only a --set names, with that --set (for the message when a
+  // required key is then missing), and the file's own sections by kind.
+  std::map<std::string, std::string> cli_sections;
+  std::map<std::string, std::vector<std::string>> file_sections;
+  auto collect = [&](const std::vector<std::pair<std::string, std::string>>& raw, bool from_set) {
     for (const auto& [key, value] : raw) {
       const auto dot1 = key.find('.');
       const auto dot2 = key.find('.', dot1 + 1);
       if (dot2 == std::string::npos) continue;
       const std::string kind = key.substr(0, dot1), inst = key.substr(dot1 + 1, dot2 - dot1 - 1);
+      const bool instance = kind == "body" || std::any_of(std::begin(kInstanceKinds), std::end(kInstanceKinds),
+                                                          [&](const InstanceKind& ik) { return kind == ik.kind; });
+      if (!instance) continue;
+      checkSectionName(kind, inst, from_set ? "<command line>" : name);
+      auto& known = file_sections[kind];
+      if (!from_set && std::find(known.begin(), known.end(), inst) == known.end()) known.push_back(inst);
+      if (from_set && std::find(known.begin(), known.end(), inst) == known.end())
+        cli_sections.emplace(kind + "." + inst, key + "=" + value);
       if (kind == "body" && std::find(d.bodies.begin(), d.bodies.end(), inst) == d.bodies.end()) {
         const std::string pre = "body." + inst;
         std::string model = valueOf(raw_over, pre + ".model");
         const bool from_cli = !model.empty();
         if (!from_cli) model = valueOf(raw_file, pre + ".model");
+        if (model.empty() && cli_sections.count(pre))
+          sectionNotInScene(cli_sections[pre], pre, name, file_sections["body"], pre + ".model");
         if (model.empty()) throw InputError(name + ": missing required key '" + pre + ".model'");
         bodies::declareBodyOptions(desc, pre, model, from_cli ? OptionSource{"<command line>"} : src);
         d.bodies.push_back(inst);
@@ -347,16 +418,35 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
       }
     }
   };
-  collect(raw_file);
-  collect(raw_over);
+  collect(raw_file, false);
+  collect(raw_over, true);
 
+  // A key of the other body model: say so, rather than "unknown".
+  const UnknownKeyHint other_model = [&](const std::string& key) -> std::string {
+    const std::string pre = sectionOf(key);
+    if (pre.rfind("body.", 0) != 0) return "";
+    std::string model = valueOf(raw_over, pre + ".model");
+    if (model.empty()) model = valueOf(raw_file, pre + ".model");
+    for (const auto& m : bodies::bodyModelNames()) {
+      if (m == model) continue;
+      po::options_description other;
+      bodies::declareBodyOptions(other, pre, m, src);
+      if (other.find_nothrow(key, false))
+        return "belongs to model " + m + "; this body's model is " + model + " (" + pre + ".model)";
+    }
+    return "";
+  };
   // Pass 2: strict. Overrides first: Boost keeps the first value stored.
-  storeStrict(override_text, "<command line>", desc, d.vm);
-  storeStrict(text, name, desc, d.vm);
+  storeStrict(override_text, "<command line>", desc, d.vm, other_model);
+  storeStrict(text, name, desc, d.vm, other_model);
   try {
     po::notify(d.vm);
   } catch (const po::required_option& e) {
-    throw InputError(name + ": missing required key '" + e.get_option_name().substr(e.get_option_name().find_first_not_of('-')) + "'");
+    const std::string key = e.get_option_name().substr(e.get_option_name().find_first_not_of('-'));
+    const std::string pre = sectionOf(key);
+    if (cli_sections.count(pre))
+      sectionNotInScene(cli_sections[pre], pre, name, file_sections[pre.substr(0, pre.find('.'))], key);
+    throw InputError(name + ": missing required key '" + key + "'");
   } catch (const po::error& e) {
     throw InputError(name + ": " + e.what());
   }
@@ -477,6 +567,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   flume::validate(d, src);
   if (d.waters.empty()) throw InputError(name + ": the scene declares no [water.NAME] section: there is no fluid");
   checkGeometry(d, src);
+  rules::checkPlausibility(d, src);
   return d;
 }
 
@@ -528,7 +619,7 @@ std::string describeAllOptions() {
        "Sections KIND.NAME ([tank.main], [water.column], [body.barge]) may appear any number of times.\n\n";
   po::options_description g;
   declareGlobal(g);
-  listOptions(s, "[domain] [fluid] [solver] [time] [output]", g);
+  listOptions(s, "[domain] [fluid] [solver] [time] [health] [output] [checks]", g);
   for (const auto& ik : kInstanceKinds) {
     po::options_description k;
     ik.declare(k, std::string(ik.kind) + ".NAME");

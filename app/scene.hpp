@@ -37,6 +37,9 @@ struct SceneDescription {
   OutputSettings output;
   std::vector<std::string> tanks, blocks, waters, bodies;  ///< instance names in file order
   std::vector<std::string> wavemakers, absorbers, gauges, probes;  ///< the flume's (app/flume_scene.hpp)
+  /// Plausibility warnings (app/scene_rules.hpp), each a line without the
+  /// "mps2d: warning: " the program prints before it.
+  std::vector<std::string> warnings;
   /// Every resolved option as "key = value", sorted by key (optionValueText
   /// in core/options.hpp gives the values).
   std::string resolvedOptions() const;
@@ -50,7 +53,9 @@ struct SceneDescription {
 /// geometry that makes no sense (see checkGeometry in scene.cpp: water or a
 /// body outside its tank, solids overlapping, a tank or water block under
 /// two spacings across, coordinates beyond 1e9 l0 from the origin, more
-/// particles than domain.max_particles or the machine's memory can hold).
+/// particles than domain.max_particles or the machine's memory can hold),
+/// and a scene the plausibility rules of app/scene_rules.hpp refuse (their
+/// warnings go to SceneDescription::warnings).
 SceneDescription readScene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 /// Same, from text already in memory (tests); `name` stands for the file.
 SceneDescription parseScene(const std::string& text, const std::string& name,

@@ -101,6 +101,8 @@ Result runIn(const fs::path& dir, const std::string& prefix, const std::string& 
 
 const std::string kStill = readText(dataPath("still_water.ini"));  // tank 0.7 x 0.5, water 0.7 x 0.3, l0 0.01
 const std::string kTank = readText(dataPath("oscillating_tank.ini"));  // + barge 0.3 x 0.1 at (0.35, 0.30)
+// Tank [-0.4, 12] x [0, 1.4], paddle [-0.16, 0] (S = 0.117 m), water 12 x 0.82, absorber [9.5, 12].
+const std::string kFlume = readText(dataPath("flume.ini"));
 
 const char* kBlockA = "\n[block.a]\nx = 0.1\ny = 0\nwidth = 0.1\nheight = 0.1\n";
 const char* kBodyB2 = "\n[body.b2]\nmodel = passive_solid\nx = 0.4\ny = 0.3\nwidth = 0.1\nheight = 0.1\ndensity = 500\n";
@@ -312,6 +314,54 @@ std::vector<Case> cases() {
       {"cli", "run without a scene", "", "run -q", 2, {"scene", "usage: mps2d run"}},
       {"cli", "run with an unknown flag", kStill, R + "--no-such-flag", 2, {"no-such-flag"}},
       {"cli", "run with two scenes", kStill, "run scene.ini scene.ini -q -o out", 2, {"too many positional"}},
+
+      // -- Physically impossible scenes (app/scene_rules.cpp; the cases just
+      // inside each rule are in tests/test_scene_rules.cpp)
+      {"impossible", "paddle stroke into the wall behind it", kFlume, R + set("tank.main.x=-0.2"), 2,
+       {"scene.ini", "wavemaker.paddle.x", "past the left wall of [tank.main] at x = -0.2 m",
+        "computed stroke is S = 0.117", "x >= -0.1415 m"}},
+      {"impossible", "paddle stroke through the water", kFlume, R + set("water.flume.width=0.04"), 2,
+       {"wavemaker.paddle.x", "through the water to the far side of [water.flume]"}},
+      {"impossible", "wavemaker depth not the water's", kFlume, R + set("wavemaker.paddle.depth=1.02"), 2,
+       {"wavemaker.paddle.depth", "'1.02'", "not the still-water depth", "h = 0.82 m"}},
+      {"impossible", "wave as high as the water is deep", kFlume, R + set("wavemaker.paddle.wave_height=0.9"), 2,
+       {"wavemaker.paddle.wave_height", "'0.9'", "at least as high as the water is deep (h = 0.82 m)"}},
+      {"impossible", "wave far past breaking", kFlume, R + set("wavemaker.paddle.wave_height=0.6"), 2,
+       {"wavemaker.paddle.wave_height", "times the breaking height", "Miche", "0.78 h"}},
+      {"impossible", "absorber longer than the flume", kFlume, R + set("absorber.end.length=13"), 2,
+       {"absorber.end.length", "'13'", "longer than the flume"}},
+      {"impossible", "absorber over the paddle", kFlume, R + set("absorber.end.length=12"), 2,
+       {"absorber.end.length", "covers the paddle of [wavemaker.paddle]"}},
+      {"impossible", "absorber outside the water", kFlume,
+       R + set("absorber.end.x_end=-0.3") + set("absorber.end.rises_towards=-x") + set("absorber.end.length=0.1"), 2,
+       {"absorber.end.x_end", "overlaps no [water.NAME] section"}},
+      {"impossible", "gauge outside the tank", kFlume, R + set("gauge.g4.x=13"), 2,
+       {"gauge.g4.x", "'13'", "lies in no tank"}},
+      {"impossible", "probe under the bed", kFlume, R + set("probe.bed5.y=-0.1"), 2,
+       {"probe.bed5.y", "lies in no tank's inner box", "0 Pa"}},
+      {"impossible", "probe inside a body", kTank + "\n[probe.p]\nx = 0.35\ny = 0.3\n", R, 2,
+       {"scene.ini", "probe.p.x", "lies inside [body.barge]"}},
+      {"impossible", "hinge with a 141 m arm", kTank, R + set("body.barge.hinge_x=0.35") + set("body.barge.hinge_y=141.3"),
+       2, {"body.barge.hinge_y", "'141.3'", "141 m from the body's centre", "lies in no tank"}},
+      {"impossible", "hinge and lock_rotation", kTank,
+       R + set("body.barge.hinge_x=0.35") + set("body.barge.hinge_y=0") + set("body.barge.lock_rotation=true"), 2,
+       {"body.barge.lock_rotation", "a hinged body can only rotate"}},
+      {"impossible", "mooring anchored inside the body", kTank, R + set("body.barge.moorings=0.35 0.3 0 -0.05 100 0.1"),
+       2, {"body.barge.moorings", "line 1's anchor (0.35, 0.3) m lies inside the body"}},
+      {"impossible", "spring of zero stiffness", kTank, R + set("body.barge.springs=0.35 0 0 -0.05 0 0.2"), 2,
+       {"body.barge.springs", "stiffness 0"}},
+      {"impossible", "body of 1 kg/m^3 in water", kTank, R + set("body.barge.density=1"), 2,
+       {"body.barge.density", "'1'", "fluid.density = 1000", "below 0.005"}},
+      {"impossible", "section name with a space", kStill + "\n[gauge.my gauge]\nx = 0.3\n", R, 2,
+       {"scene.ini", "[gauge.my gauge]", "letters, digits, '_' and '-'", "gauge_my gauge"}},
+      {"impossible", "section name with a ',' by --set", kStill, R + set("gauge.a,b.x=0.3"), 2,
+       {"<command line>", "[gauge.a,b]", "letters, digits"}},
+      {"impossible", "'#' in a --set value", kStill, R + set("output.stem=a#b"), 2,
+       {"<command line>", "output.stem=a#b", "holds '#'", "cut the value to 'a'"}},
+      {"impossible", "--set of a section the scene does not have", kTank, R + set("body.barg.x=0.3"), 2,
+       {"<command line>", "names the section [body.barg]", "its [body.NAME] sections: [body.barge]"}},
+      {"impossible", "a key of the other body model", kTank, R + set("body.barge.integrator.scheme=rk4"), 2,
+       {"body.barge.integrator.scheme", "belongs to model equation_of_motion; this body's model is passive_solid"}},
   };
 }
 
