@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <map>
 #include <set>
@@ -327,12 +330,28 @@ TEST(SceneRules, EveryRuleHasACaseEachWay) {
   }
 }
 
-// The shipped flume scenes break no rule and warn of nothing.
-TEST(SceneRules, ShippedFlumesAreQuiet) {
-  for (const char* f : {"flume.ini", "flume_breakwater.ini", "dambreak_lobovsky.ini", "sloshing.ini",
-                        "stiff_mooring.ini", "water_entry.ini", "oscillating_tank.ini"}) {
+// Every shipped scene (data/*.ini, and data/bodies_test appended to still
+// water as the float tests do) breaks no rule and warns of nothing.
+TEST(SceneRules, ShippedScenesAreQuiet) {
+  const std::string data = std::string(MPS2D_SOURCE_DIR) + "/data/";
+  std::vector<std::string> scenes;
+  for (const auto& e : std::filesystem::directory_iterator(data))
+    if (e.path().extension() == ".ini") scenes.push_back(e.path().string());
+  EXPECT_GE(scenes.size(), 15u);
+  auto read = [](const std::string& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const auto& f : scenes) {
     SCOPED_TRACE(f);
-    const auto d = readScene(std::string(MPS2D_SOURCE_DIR) + "/data/" + f);
+    SceneDescription d;
+    ASSERT_NO_THROW(d = readScene(f));
+    for (const auto& w : d.warnings) ADD_FAILURE() << w;
+  }
+  for (const char* m : {"passive_solid", "equation_of_motion"}) {
+    SCOPED_TRACE(m);
+    const auto d = parseScene(read(data + "still_water.ini") + "\n" + read(data + "bodies_test/barge_" + m + ".ini"),
+                              "still water + barge");
     for (const auto& w : d.warnings) ADD_FAILURE() << w;
   }
 }
