@@ -343,6 +343,27 @@ std::string sectionOf(const std::string& key) {
   return dot2 == std::string::npos ? "" : key.substr(0, dot2);
 }
 
+using RawPairs = std::vector<std::pair<std::string, std::string>>;
+
+/// For a key a body's model does not have: the model that has it ("belongs
+/// to model X; this body's model is Y"), rather than "unknown".
+UnknownKeyHint otherModelHint(const RawPairs& raw_file, const RawPairs& raw_over, const OptionSource& src) {
+  return [raw_file, raw_over, src](const std::string& key) -> std::string {
+    const std::string pre = sectionOf(key);
+    if (pre.rfind("body.", 0) != 0) return "";
+    std::string model = valueOf(raw_over, pre + ".model");
+    if (model.empty()) model = valueOf(raw_file, pre + ".model");
+    for (const auto& m : bodies::bodyModelNames()) {
+      if (m == model) continue;
+      po::options_description other;
+      bodies::declareBodyOptions(other, pre, m, src);
+      if (other.find_nothrow(key, false))
+        return "belongs to model " + m + "; this body's model is " + model + " (" + pre + ".model)";
+    }
+    return "";
+  };
+}
+
 }  // namespace
 
 std::string SceneDescription::resolvedOptions() const {
@@ -421,21 +442,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   collect(raw_file, false);
   collect(raw_over, true);
 
-  // A key of the other body model: say so, rather than "unknown".
-  const UnknownKeyHint other_model = [&](const std::string& key) -> std::string {
-    const std::string pre = sectionOf(key);
-    if (pre.rfind("body.", 0) != 0) return "";
-    std::string model = valueOf(raw_over, pre + ".model");
-    if (model.empty()) model = valueOf(raw_file, pre + ".model");
-    for (const auto& m : bodies::bodyModelNames()) {
-      if (m == model) continue;
-      po::options_description other;
-      bodies::declareBodyOptions(other, pre, m, src);
-      if (other.find_nothrow(key, false))
-        return "belongs to model " + m + "; this body's model is " + model + " (" + pre + ".model)";
-    }
-    return "";
-  };
+  const UnknownKeyHint other_model = otherModelHint(raw_file, raw_over, src);
   // Pass 2: strict. Overrides first: Boost keeps the first value stored.
   storeStrict(override_text, "<command line>", desc, d.vm, other_model);
   storeStrict(text, name, desc, d.vm, other_model);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -408,10 +409,17 @@ Found probeInTank(const Scene& s, const std::string& pre) {
                                 " is the first): it would read 0 Pa for the whole run"};
 }
 
-// Inside a block it reads the block's dummies, inside a body the body's
-// particles; on a face (a wall probe) it is where it should be.
+// Inside a block or a paddle it reads their dummies, inside a body the
+// body's particles; on a face (a wall or paddle probe) it is where it
+// should be.
 Found probeNotInSolid(const Scene& s, const std::string& pre) {
   const Vec2 p = probeAt(s, pre);
+  for (const auto& w : s.d.wavemakers) {
+    const Paddle q = paddleOf(s, "wavemaker." + w);
+    if (p.x() > q.x + s.tol && p.x() < q.face - s.tol && p.y() > q.y + s.tol && p.y() < q.y + q.h - s.tol)
+      return Breach{pre + ".x", "the probe at (" + num(p.x()) + ", " + num(p.y()) + ") m lies inside the paddle of "
+                                    "[wavemaker." + w + "] at rest"};
+  }
   for (const auto& b : s.blocks)
     if (p.x() > b.x0 + s.tol && p.x() < b.x1 - s.tol && p.y() > b.y0 + s.tol && p.y() < b.y1 - s.tol)
       return Breach{pre + ".x", "the probe at (" + num(p.x()) + ", " + num(p.y()) + ") m lies inside " + b.extent()};
@@ -468,11 +476,16 @@ Found bodyNotWeightless(const Scene& s, const std::string& pre) {
 // from 0.3 up in the stability map), with it the floating box left the
 // water at 0.09-0.12. A study of light bodies may go there knowingly: a
 // warning.
+bool addedMassOff(const Scene& s, const std::string& pre) {
+  const auto v = getOption<std::string>(s.d.vm, pre, "added_mass");
+  // off, estimate or a factor on the estimate (validated before): a factor of 0 is off.
+  return v == "off" || (v != "estimate" && std::strtod(v.c_str(), nullptr) == 0.0);
+}
+
 double modelLightLimit(const Scene& s, const std::string& pre) {
   const auto model = getOption<std::string>(s.d.vm, pre, "model");
   if (model == "passive_solid") return 0.05;
-  if (model == "equation_of_motion")
-    return getOption<std::string>(s.d.vm, pre, "added_mass") == "off" ? 0.4 : 0.12;
+  if (model == "equation_of_motion") return addedMassOff(s, pre) ? 0.4 : 0.12;
   return 0.0;  // a registered model: its own limit is not known here
 }
 
@@ -482,7 +495,8 @@ Found bodyNotTooLight(const Scene& s, const std::string& pre) {
   return Breach{pre + ".density", "is " + num(rho_b / s.rho) + " of the fluid's density (fluid.density = " +
                                       num(s.rho) + " kg/m^3), below " + num(limit) + ", where model " +
                                       getOption<std::string>(s.d.vm, pre, "model") +
-                                      " was measured to fail (docs/stability.md, the added-mass limit)"};
+                                      " was measured to fail (docs/stability.md, the added-mass limit)" +
+                                      (limit == 0.4 ? std::string("; body.NAME.added_mass = estimate lowers it") : "")};
 }
 
 // A hinge is where the body is held: in the tank (its walls included, a
