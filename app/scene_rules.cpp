@@ -160,9 +160,10 @@ Paddle paddleOf(const Scene& s, const std::string& pre) {
 }
 
 std::string strokeText(const Paddle& p) {
+  const bool second = p.excursion > 0.5 * p.stroke;
   return "the computed stroke is S = " + num(p.stroke) + " m (S/2 = " + num(0.5 * p.stroke) +
-         " m each side of the rest position" + (p.excursion > 0.5 * p.stroke ? ", with Madsen's term " : "") +
-         (p.excursion > 0.5 * p.stroke ? num(p.excursion) + " m" : "") + ")";
+         " m each side of the rest position" +
+         (second ? "; S/2 + |X2| = " + num(p.excursion) + " m with Madsen's second-order term" : "") + ")";
 }
 
 Found paddleInTank(const Scene& s, const std::string& pre) {
