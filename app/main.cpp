@@ -106,6 +106,7 @@ int runCommand(int argc, char** argv) {
   try {
     const auto d = mps2d::prepareRun(p);
     if (p.threads_given) omp_set_num_threads(a.threads);
+    for (const auto& w : d.warnings) std::cerr << "mps2d: warning: " << w << "\n";
     mps2d::OutputFolder folder(a.outdir, d.output.stem, !a.resume.empty(), a.overwrite,
                                mps2d::estimateParticles(d).total);
     mps2d::RunControl ctl;
