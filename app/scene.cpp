@@ -53,12 +53,12 @@ void declareSolver(po::options_description& d) {
   addOption<std::string>(d, "solver", "kernel", kernelName(def.kernel), "",
                          "weight function: linear (eq 3, (re-r)/re) or koshizuka (re/r-1)");
   addOption<double>(d, "solver", "re_number_density", def.re_n, "l0",
-                    "kernel radius of eqs 4, 5 and 13 (the seed's 2.1 is noisier in still water: see README)");
+                    "kernel radius of eqs 4, 5 and 13 (the seed's 2.1 is noisier in still water: docs/method.md)");
   addOption<double>(d, "solver", "re_laplacian", def.re_lap, "l0", "kernel radius of eq 6 (pressure equation, viscosity)");
   addOption<std::string>(d, "solver", "reference_lattice", referenceLatticeName(def.reference_lattice), "",
                          "lattice n0 and lambda (eqs 5, 7) are taken on, one particle per l0^2: square (the seed's) or "
                          "hexagonal (the packing settled water takes; with square, it spreads over 1.2-1.5 % more "
-                         "area: docs/pressure.md, eleventh round)");
+                         "area: docs/pressure.md)");
   addOption<double>(d, "solver", "beta", def.beta, "", "free-surface threshold of eq 13: n* < beta n0");
   addOption<std::string>(d, "solver", "dummy_pressure", def.neumann_dummies ? "neumann" : "none", "",
                          "dummies in eqs 4 and 9: neumann (P extrapolated by dP/dn = rho (g - a).n) or none "
