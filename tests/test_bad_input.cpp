@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -545,51 +546,56 @@ static bool catchesSigint(pid_t pid) {
 // water at l0 = 0.625 mm, which takes over two seconds to build here, and
 // which the memory check estimates at 1.9 GB) stops the binary within 2 s
 // with exit 1, says so, and writes nothing.
-TEST(BadInput, SigintDuringBuildStopsPromptlyAndWritesNothing) {
-  TempDir dir;
-  const fs::path out = dir.path / "out", err = dir.path / "stderr.txt";
-  const std::string scene = dataPath("still_water.ini");
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    std::freopen(err.c_str(), "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    ::setenv("OMP_WAIT_POLICY", "passive", 1);  // no re-exec (app/wait_policy): one image, one handler
-    ::execl(MPS2D_BINARY, MPS2D_BINARY, "run", scene.c_str(), "--set", "domain.l0=0.000625", "-q", "--threads", "1",
-            "-o", out.c_str(), static_cast<char*>(nullptr));
-    std::_Exit(127);
-  }
-  // Signal once the binary catches SIGINT (its handler is installed before
-  // the scene is read), not after a fixed delay: on a loaded machine the
-  // start-up alone can outlast any fixed delay, and SIGINT would then kill it.
-  const auto start = std::chrono::steady_clock::now();
-  while (!catchesSigint(pid)) {
-    if (std::chrono::steady_clock::now() - start > std::chrono::seconds(30)) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, nullptr, 0);
-      FAIL() << "the binary did not install its SIGINT handler within 30 s";
+// SIGINT, SIGTERM and SIGHUP alike (a Ctrl-C, a job's time limit, a closed
+// terminal) stop the build at once, and the output folder it made goes again.
+TEST(BadInput, SignalDuringBuildStopsPromptlyAndWritesNothing) {
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    SCOPED_TRACE(::strsignal(sig));
+    TempDir dir;
+    const fs::path out = dir.path / "out", err = dir.path / "stderr.txt";
+    const std::string scene = dataPath("still_water.ini");
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      std::freopen(err.c_str(), "w", stderr);
+      std::freopen("/dev/null", "w", stdout);
+      ::setenv("OMP_WAIT_POLICY", "passive", 1);  // no re-exec (app/wait_policy): one image, one handler
+      ::execl(MPS2D_BINARY, MPS2D_BINARY, "run", scene.c_str(), "--set", "domain.l0=0.000625", "-q", "--threads", "1",
+              "-o", out.c_str(), static_cast<char*>(nullptr));
+      std::_Exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    // Signal once the binary catches SIGINT (its handler is installed before
+    // the scene is read), not after a fixed delay: on a loaded machine the
+    // start-up alone can outlast any fixed delay, and SIGINT would then kill it.
+    const auto start = std::chrono::steady_clock::now();
+    while (!catchesSigint(pid)) {
+      if (std::chrono::steady_clock::now() - start > std::chrono::seconds(30)) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, nullptr, 0);
+        FAIL() << "the binary did not install its SIGINT handler within 30 s";
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into the build
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_EQ(::kill(pid, sig), 0);
+    int st = 0;
+    pid_t w = 0;
+    while ((w = ::waitpid(pid, &st, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (w == 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &st, 0);
+      FAIL() << "still running 30 s after the signal";
+    }
+    std::printf("  stopped %.3f s after %s\n", waited, ::strsignal(sig));
+    ASSERT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 1);
+    EXPECT_LT(waited, 2.0);
+    EXPECT_TRUE(has(readText(err), "interrupted while building the scene")) << readText(err);
+    EXPECT_FALSE(fs::exists(out));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into the build
-  const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
-  int st = 0;
-  pid_t w = 0;
-  while ((w = ::waitpid(pid, &st, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (w == 0) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, &st, 0);
-    FAIL() << "still running 30 s after SIGINT";
-  }
-  std::printf("  stopped %.3f s after SIGINT\n", waited);
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 1);
-  EXPECT_LT(waited, 2.0);
-  EXPECT_TRUE(has(readText(err), "interrupted while building the scene")) << readText(err);
-  EXPECT_FALSE(fs::exists(out));
 }
 
 // Dummy-to-wall links (SolidBuilder::linkDummies, a cell search) equal the
