@@ -28,6 +28,8 @@ Simulation::Simulation(SimulationSettings s, Particles p)
     : s_(std::move(s)), p_(std::move(p)),
       kc_(latticeConstants(s_.kernel, s_.l0, s_.re_n * s_.l0, s_.re_lap * s_.l0, s_.reference_lattice)) {
   s_.pressure.surface_head = s_.gravity.norm() * s_.surface_depth * s_.l0;
+  start_lo_ = start_hi_ = p_.size() ? p_.pos[0] : Vec2::Zero();
+  for (const auto& x : p_.pos) start_lo_ = start_lo_.cwiseMin(x), start_hi_ = start_hi_.cwiseMax(x);
   refreshNeighbors();
 }
 
@@ -89,6 +91,7 @@ StepReport Simulation::step(double t_target) {
     if (p_.role[i] == Role::Fluid) r.max_speed = std::max(r.max_speed, p_.vel[i].norm());
     r.free_surface += p_.free_surface[i];
   }
+  trackStartBoxExits();
   checkHealth(r, energy_before);
   if (s_.reorder_interval > 0 && step_ % s_.reorder_interval == 0) {
     {
@@ -220,6 +223,25 @@ Simulation::EnergyBudget Simulation::energyBudget() const {
   return e;
 }
 
+void Simulation::trackStartBoxExits() {
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.role[i] != Role::Fluid) start_lo_ = start_lo_.cwiseMin(p_.pos[i]), start_hi_ = start_hi_.cwiseMax(p_.pos[i]);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.role[i] != Role::Fluid) continue;  // free fluid and passive solids
+    const Vec2& x = p_.pos[i];
+    const bool outside = (x.array() < start_lo_.array()).any() || (x.array() > start_hi_.array()).any();
+    if (!outside && start_box_exits_.empty()) continue;
+    const StartBoxExit now{t_, x, p_.vel[i]};
+    const auto it = start_box_exits_.find(p_.id[i]);
+    if (it == start_box_exits_.end()) {
+      if (outside) start_box_exits_.emplace(p_.id[i], StartBoxRecord{now, now, true});
+    } else {
+      if (outside && !it->second.outside) it->second.last = now;
+      it->second.outside = outside;
+    }
+  }
+}
+
 // An upper bound of the work moving walls and equation-of-motion hulls can do
 // on the fluid in one step: each boundary particle pushes with its pressure
 // over its face (l0 per unit depth) at its speed [J/m].
@@ -252,6 +274,25 @@ void Simulation::checkHealth(StepReport& r, const EnergyBudget& before) const {
       m << "particle " << p_.id[i] << " (" << kindName(p_.kind[i]) << ") escaped the domain at (" << x.x() << ", "
         << x.y() << ") m, outside [" << s_.domain_lo.x() << ", " << s_.domain_hi.x() << "] x [" << s_.domain_lo.y()
         << ", " << s_.domain_hi.y() << "] m, with speed " << p_.vel[i].norm() << " m/s";
+      const auto e = start_box_exits_.find(p_.id[i]);
+      if (e != start_box_exits_.end()) {
+        auto where = [&](const StartBoxExit& ex) {
+          const Vec2& q = ex.pos;
+          const char* side = q.y() > start_hi_.y()   ? "above its top"
+                             : q.y() < start_lo_.y() ? "below its bottom"
+                             : q.x() < start_lo_.x() ? "left of it"
+                                                     : "right of it";
+          m << "at t = " << ex.t << " s, " << side << " at (" << q.x() << ", " << q.y() << ") m, moving at ("
+            << ex.vel.x() << ", " << ex.vel.y() << ") m/s";
+        };
+        m << "; it first left the box of the start positions and of every place the walls and hulls have been, ["
+          << start_lo_.x() << ", " << start_hi_.x() << "] x [" << start_lo_.y() << ", " << start_hi_.y() << "] m, ";
+        where(e->second.first);
+        if (e->second.last.t != e->second.first.t) {
+          m << ", and last left it ";
+          where(e->second.last);
+        }
+      }
       throw SimulationError(m.str());
     }
   }

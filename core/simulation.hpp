@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "checkpoint.hpp"
@@ -190,6 +191,7 @@ class Simulation {
   EnergyBudget energyBudget() const;
   void checkHealth(StepReport& r, const EnergyBudget& before) const;
   double movingBoundaryWork(double dt) const;
+  void trackStartBoxExits();
   DummyPressure dummyPressure() const {
     return {s_.neumann_dummies, s_.gravity, s_.clip_dummy_pressure, s_.pressure.surface_head};
   }
@@ -210,6 +212,25 @@ class Simulation {
   double grid_origin_ = 0.0;
   long grid_steps_ = 0;
   PhaseTimes times_;
+  // Where the escape check's particle left: the box of all start positions
+  // grown by every place a wall or hull particle has been since (the solids'
+  // reach: an open tank's top, its outer faces, wherever a driven tank went)
+  // and, by id, when and where each fluid-role particle first left it and
+  // last left it again. A particle reported 0.5 m beyond a tank's corner may
+  // have gone over its top seconds before (a sloshing jet) and come back into
+  // the box beside the wall's outer face; the message says both. Diagnostics
+  // only: nothing of the step reads them, and a restart begins the records
+  // afresh.
+  struct StartBoxExit {
+    double t;
+    Vec2 pos, vel;
+  };
+  struct StartBoxRecord {
+    StartBoxExit first, last;
+    bool outside;
+  };
+  Vec2 start_lo_, start_hi_;
+  std::unordered_map<std::int64_t, StartBoxRecord> start_box_exits_;
 
  public:
   // ---- Checkpoints (core/simulation_state.cpp) ----

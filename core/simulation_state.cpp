@@ -125,6 +125,7 @@ void Simulation::restoreState(const Checkpoint& c) {
   }
   p_ = std::move(q);
   nb_ = std::move(nb);
+  start_box_exits_.clear();  // not saved (diagnostics only, core/simulation.hpp)
   t_ = c.getScalar<double>("sim.time");
   step_ = c.getScalar<std::int64_t>("sim.step");
   // A checkpoint from before the fixed step's grid starts one at its time.
