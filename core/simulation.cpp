@@ -292,6 +292,11 @@ void Simulation::checkHealth(StepReport& r, const EnergyBudget& before) const {
           m << ", and last left it ";
           where(e->second.last);
         }
+        // A splash thrown over an open tank's walls, not a leak through
+        // them: say what keeps it in.
+        if (e->second.first.pos.y() > start_hi_.y())
+          m << ": water thrown over the walls (a splash), not through them; raise the walls (tank.NAME.height) or "
+               "close the tank (tank.NAME.open_top = false)";
       }
       throw SimulationError(m.str());
     }
