@@ -160,6 +160,7 @@ TEST(WallLeak, SplashOverTheTopIsReportedAsSuch) {
   EXPECT_NE(r.error.find("escaped the domain"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("first left the box of the start positions and of every place the walls"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("above its top"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("over the walls (a splash), not through them"), std::string::npos) << r.error;
 }
 
 }  // namespace
