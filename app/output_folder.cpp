@@ -86,7 +86,11 @@ std::uintmax_t OutputFolder::reserveBytes(double particles) {
   return static_cast<std::uintmax_t>(2e6 + 1100.0 * std::max(0.0, particles));
 }
 
-void OutputFolder::check(const fs::path& outdir, const std::string& stem) {
+namespace {
+
+/// The names: a stem the files can be named by, a path the system can hold.
+/// Returns the folder's absolute path.
+fs::path checkNames(const fs::path& outdir, const std::string& stem) {
   const std::string name = outdir.string();
   if (name.empty()) throw InputError("<command line>: -o '': the output folder must be named (leave -o out for out/SCENE)");
   if (stem == "." || stem == "..")
@@ -108,6 +112,14 @@ void OutputFolder::check(const fs::path& outdir, const std::string& stem) {
                        std::to_string(part.string().size()) + " characters, past the file system's limit of " +
                        std::to_string(NAME_MAX));
   }
+  return dir;
+}
+
+/// The folder can be made, or written if it exists, and its run files are
+/// files that can be replaced: probed by making and removing a temporary
+/// entry, so nothing is left behind.
+void probeFolder(const fs::path& dir, const std::string& name, const std::string& stem) {
+  std::error_code ec;
   fs::path existing = dir;
   while (!fs::exists(existing, ec) && existing.has_relative_path()) {
     if (fs::is_symlink(fs::symlink_status(existing, ec)))
@@ -143,6 +155,12 @@ void OutputFolder::check(const fs::path& outdir, const std::string& stem) {
       throw InputError("-o " + name + ": " + f.string() + " exists and cannot be overwritten: " +
                        std::strerror(errno));
   }
+}
+
+}  // namespace
+
+void OutputFolder::check(const fs::path& outdir, const std::string& stem) {
+  probeFolder(checkNames(outdir, stem), outdir.string(), stem);
 }
 
 std::string describeExistingRun(const fs::path& dir, const std::string& stem) {
