@@ -41,7 +41,7 @@ if(BUILD_TESTING AND NOT MPS2D_FUZZ)
                        ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
-# The stability map of the oscillating tank (issue 8): benchmarks/stability_map.cpp,
+# The stability map of the oscillating tank: benchmarks/stability_map.cpp,
 # its classifier (stability_classify, unit-tested in tests/test_stability_classify.cpp)
 # and benchmarks/plot_stability_map.py.
 target_sources(mps2d_analysis PRIVATE stability_classify.cpp)
@@ -58,20 +58,20 @@ if(BUILD_TESTING AND NOT MPS2D_FUZZ)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stability_map_test)
   set_tests_properties(stability_map_end_to_end PROPERTIES LABELS benchmark TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
-# The added-mass limit of the equations of motion (issue 8): the density
+# The added-mass limit of the equations of motion: the density
 # ratio below which the staggered coupling diverges, per integrator and time
 # step, without and with body.NAME.added_mass, and the passive solid.
 add_executable(added_mass_limit added_mass_limit.cpp)
 target_link_libraries(added_mass_limit PRIVATE mps2d::all mps2d_warnings)
 
-# Issue 8, stiff moorings: work-precision of the body integrators in the
+# Stiff moorings: work-precision of the body integrators in the
 # coupled run of data/stiff_mooring.ini (benchmarks/stiff_mooring.cpp).
 # Smoke run (about 10 s): stiff_mooring --quick --duration 0.05
 add_executable(stiff_mooring stiff_mooring.cpp)
 target_link_libraries(stiff_mooring PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(stiff_mooring PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Issue 10, pressure: the four measurements (dam-break wall pressure against
+# Pressure: the four measurements (dam-break wall pressure against
 # Lobovsky et al. 2014, the held barge's force noise, free-sloshing damping,
 # the body models' roll difference) for each pressure scheme, one table
 # (benchmarks/pressure_schemes.cpp; docs/pressure.md).

@@ -1,4 +1,4 @@
-// The added-mass limit of the equations of motion (issue 8): for each
+// The added-mass limit of the equations of motion: for each
 // integrator and fixed time step, the body/water density ratio below which
 // the staggered coupling of the equation_of_motion body diverges, without
 // and with body.NAME.added_mass, and for the passive solid over the same

@@ -4,7 +4,7 @@
 // with its own arguments, its standard output and error going to a log file;
 // separate processes keep HDF5 (not thread-safe in Debian's build) and each
 // run's OpenMP team apart, and a small scene runs faster on one thread than
-// on two (docs/benchmarks.md, tenth round), so two at a time use both cores.
+// on two (docs/benchmarks.md), so two at a time use both cores.
 #include <sys/types.h>
 
 #include <atomic>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Where the held barge's force noise lives in frequency (issue 10).
+"""Where the held barge's force noise lives in frequency.
 
 Reads the series CSV of benchmarks/pressure_schemes' held case
 (OUT/SCHEME/held/still_water_series.csv; columns time, barge_Fy) and prints,
@@ -9,7 +9,7 @@ for each file and each window:
   - the standard deviation after a first-order low-pass of time constant tau
     (y' = (y - z) / tau, exact for piecewise-constant input), with the phase
     lag atan(2 pi tau / T) it puts on a motion of the barge's roll period
-    T = 0.70 s (docs/pressure.md, fifth round).
+    T = 0.70 s (docs/pressure.md).
 A low-pass here is computed after the run: it changes nothing the body felt.
 `body.NAME.force_filter` is the same filter inside the coupling.
 

@@ -2,7 +2,7 @@
 // What the machine itself allows, measured beside the solver (bench_fluid
 // --ceilings), so that the pressure solve's time and its 2-thread speed-up
 // can be set against a ceiling measured in the same run, not quoted from a
-// data sheet (issue 6 asks how far the solve is from one sparse
+// data sheet (how far the solve is from one sparse
 // matrix-vector product per unknown per iteration at memory bandwidth).
 //
 // All figures are medians over a few rounds at the caller's current OpenMP

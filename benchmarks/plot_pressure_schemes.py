@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plots of benchmarks/pressure_schemes runs (issue 10; docs/pressure.md).
+"""Plots of benchmarks/pressure_schemes runs (docs/pressure.md).
 
 Usage: /usr/bin/python3 benchmarks/plot_pressure_schemes.py OUT [OUT ...] [--schemes A,B,...] [--png-dir DIR]
        [--dambreak-title TEXT] [--dambreak-xlim T0,T1]

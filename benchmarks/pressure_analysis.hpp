@@ -1,5 +1,5 @@
 #pragma once
-// Analysis for the pressure-scheme benchmark (issue 10): the impact figures
+// Analysis for the pressure-scheme benchmark: the impact figures
 // of a wall-pressure record, the free-sloshing mode and its decay, and the
 // noise of a held body's force. Free functions on plain series, tested on
 // synthetic signals in tests/test_pressure_analysis.cpp.
@@ -26,8 +26,7 @@ struct ImpactFigures {
   double impulse = 0;  ///< integral of P* dt* from the arrival over kImpulseSpan (trapezoids)
   /// Mean P* from kImpactWindow to kAfterImpactEnd after the arrival (3.5 to
   /// 17 ms at H = 0.3 m): the wall's load once the first impact's spike is
-  /// past, which converges with l0 where the spike does not (docs/pressure.md,
-  /// tenth round).
+  /// past, which converges with l0 where the spike does not (docs/pressure.md).
   double after_impact = 0;
 };
 /// The window of ImpactFigures::window_peak, t* = 0.02 (3.5 ms at H = 0.3 m).

@@ -1,4 +1,4 @@
-// Issue 10's measurements of pressure, one table for every pressure scheme:
+// The measurements of pressure, one table for every pressure scheme:
 //   dambreak  wall pressure of a dam break against Lobovsky et al. (2014),
 //             sensor 1 (data/dambreak_lobovsky.ini, the experiment's run in
 //             data/reference/lobovsky2014): impact peak, its arrival, the
@@ -188,7 +188,7 @@ void noteFailure(const RunSummary& s, const std::string& c, Row& r) {
 //
 // The first impact's peak is one sample of a spike that lasts a step or two,
 // and it is chaotic: runs whose step differs by 1 % peak anywhere between
-// 4.6 and 23 rho g H (docs/pressure.md, seventh round). The experiment
+// 4.6 and 23 rho g H (docs/pressure.md). The experiment
 // answers this with 100 repeats; here a scheme's figures are the medians
 // over o.impact_runs runs whose step (the scene's dt, the largest step the
 // Courant rule allows) is spread evenly over +-5 %, with the peak's
@@ -354,7 +354,7 @@ std::string caseTank(const Scheme& sc, const Options& o, Row& r) {
     auto& y = roll[model];
     // The passive solid's projection loss (bodies/passive_solid.hpp): the
     // energy its rigid projection takes each step, the model's own damping
-    // (docs/pressure.md, fifth round).
+    // (docs/pressure.md).
     sum[model] = run(d, fs::path(o.out) / sc.name / ("tank_" + model), sc.name + " tank " + model,
                      [&](const Simulation& sim, const StepReport& st) {
                        const auto& body = *sim.bodies().front();
@@ -500,7 +500,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> scheme_args, case_args;
   int threads = 0;
   po::options_description desc(
-      "pressure_schemes: issue 10's four measurements of pressure (dam-break wall pressure against Lobovsky et al. "
+      "pressure_schemes: the four measurements of pressure (dam-break wall pressure against Lobovsky et al. "
       "2014, the held barge's force noise, free-sloshing period and damping, the two body models' roll difference) "
       "for each pressure scheme, in one table");
   desc.add_options()("help,h", "this help")("list", "print the built-in schemes and the cases")(

@@ -1,4 +1,4 @@
-// The stability map (issue 8): the oscillating tank of seed section 3.1
+// The stability map: the oscillating tank of seed section 3.1
 // (data/oscillating_tank.ini) swept over the body's density ratio, the
 // tank's forcing (amplitude A0 and period T of eq 24), the time step
 // (adaptive at Courant number C, or fixed) and the body model with every

@@ -1,4 +1,4 @@
-// Issue 8, "stiff moorings": a work-precision diagram of the body's ODE
+// Stiff moorings: a work-precision diagram of the body's ODE
 // inside the fluid run, the counterpart of compare_bodies' roll-error
 // diagram. The scene (data/stiff_mooring.ini) holds the barge of seed
 // section 3.1 with tendons whose natural period is dt / 20, so the explicit

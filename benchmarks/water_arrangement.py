@@ -16,7 +16,7 @@ For each snapshot of an mps2d run (the HDF5 file the run writes) it prints:
   lattice, 6 on a hexagonal one;
 - the fluid particles per l0^2 in the layers 0-1 l0 and 1-2 l0 below the
   level, over the --level columns (1 on the start lattice; the Dirichlet top
-  row crowds to 1.5-1.7: docs/pressure.md, twelfth round);
+  row crowds to 1.5-1.7: docs/pressure.md);
 - the fluid particles eq 13 marks as free surface, how many of them lie more
   than 2 l0 under the level (anywhere in x), and the rms speed of the marked
   and of the other fluid particles [m/s] (the solved surface's thin layers

@@ -29,7 +29,7 @@
 // The integrator is any OdeIntegrator (integrators/registry.hpp), picked in
 // the scene by body.NAME.integrator.scheme.
 //
-// The added-mass limit (issue 8). F of step 1 is the fluid's answer to the
+// The added-mass limit. F of step 1 is the fluid's answer to the
 // motion of the previous step, so for a light body the scheme behaves like
 // m a^{n+1} = -m_a a^n + ...: the error grows by -m_a/m a step and the run
 // diverges once the fluid's added mass m_a exceeds m (Foerster, Wall & Ramm
@@ -137,8 +137,8 @@ class EquationOfMotionBody final : public FloatingBody {
   /// 16-17 before it enters eqs 14-15, L += dt/(tau + dt) (L_step - L), from
   /// the first step's load (0: off, the default, the load of the step
   /// itself). The force is what the body and its series see. It is against
-  /// the high-frequency part of the hull pressure's noise (issue 10,
-  /// docs/pressure.md); it lags a motion of period T by atan(2 pi tau / T)
+  /// the high-frequency part of the hull pressure's noise
+  /// (docs/pressure.md); it lags a motion of period T by atan(2 pi tau / T)
   /// (RigidBody::phaseLagDegrees). tau < 0 or not finite throws
   /// std::invalid_argument.
   void setForceFilter(double tau);

@@ -28,7 +28,7 @@
 //              it: the linear moving-least-squares estimate of the pressure
 //              probes (core/wave_gauges.hpp), never below zero. It uses the
 //              fluid's pressures over a band about three particles deep
-//              instead of one hull particle's (issue 10: the single
+//              instead of one hull particle's (the single
 //              particle's pressure carries the particle-to-particle noise
 //              of the solve), is exact for any linear pressure field, and
 //              reads 0 on a face out of the water.

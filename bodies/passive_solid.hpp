@@ -70,7 +70,7 @@ class PassiveSolidBody final : public FloatingBody {
   /// before constraints and restraints, over dt. The model's own
   /// dissipation: the water pushes the particles apart and together, and
   /// the averaging throws that motion away every step (series column
-  /// projection_loss; docs/pressure.md, fifth round).
+  /// projection_loss; docs/pressure.md).
   double projectionLoss() const { return projection_loss_; }
 
  private:

@@ -85,7 +85,7 @@ class RigidBody {
   /// atan(2 pi tau/T) plus dt/2 of the step difference (phaseLagDegrees).
   void place(Particles& p, double dt = 0.0);
   /// 0.01 s: lags 5.4 deg at the barge's heave and roll period (0.7 s),
-  /// 3.8 deg at the tank's 1 s; 0.02 s lagged 10.4 and 7.3 deg (issue 10).
+  /// 3.8 deg at the tank's 1 s; 0.02 s lagged 10.4 and 7.3 deg.
   static constexpr double kAccelerationFilter = 0.01;  ///< [s]
   double accelerationFilter() const { return tau_; }
   /// tau >= 0 [s]; throws std::invalid_argument otherwise.

@@ -1,6 +1,6 @@
 #pragma once
 // Body-wall contact: a penalty restraint that keeps a rigid body's outline
-// inside its tank and outside the scene's blocks (issue 8, "a body driven
+// inside its tank and outside the scene's blocks ("a body driven
 // against the tank wall"). The seed (Lee, Hwang, Nam & Park) has no contact
 // model: its bodies never reach a wall. Without one, a body driven into a
 // wall is held back only by the MPS pressure between its particles and the

@@ -5,7 +5,7 @@
 // Why: hypre's BoomerAMG set-up builds a good hierarchy (its coarsening and
 // interpolation, Henson & Yang 2002), but Debian's libHYPRE is built without
 // OpenMP, so its cycle runs on one thread, and it was 35 % of a 2-thread step
-// of the large dam break (docs/benchmarks.md, fourth round). The cycle itself
+// of the large dam break (docs/benchmarks.md). The cycle itself
 // is simple: this class takes the hierarchy's matrices A_l and prolongations
 // P_l and applies
 //   pre-smooth (forward), r = b - A x, b_{l+1} = P^T r, recurse,

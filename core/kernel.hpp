@@ -43,7 +43,7 @@ inline double weightSlope(KernelType k, double r, double re) {
 /// The arrangement n0 and lambda are taken on, both with one particle per l0^2.
 /// Square is the seed's (its particles start on that lattice). Hexagonal is
 /// the close packing the water's interior settles toward once its start
-/// lattice has rearranged (docs/pressure.md, eleventh round): at re = 3.1 l0
+/// lattice has rearranged (docs/pressure.md): at re = 3.1 l0
 /// with the linear kernel its n0 is 1.55 % above the square one's, so with
 /// the square n0 the density term of eq 9 holds the settled water at that
 /// n0 by spreading it over 1.2-1.5 % more area.

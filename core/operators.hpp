@@ -152,7 +152,7 @@ void anchorClusters(Particles& p, const NeighborList& nb, double radius);
 /// to hold that row up. There n_i = 0.62 n0, so this restores 0.81 of
 /// the gradient; in settled water, where the surface particles have n_i of
 /// 0.65-0.92 n0 (median 0.79), it brings the interior pressure to within
-/// 0.05 rho g l0 of hydrostatic (docs/pressure.md, twelfth round, with
+/// 0.05 rho g l0 of hydrostatic (docs/pressure.md, with
 /// solver.free_surface_pressure = solved; the inverse moment matrix, exact
 /// on the flat lattice, measured 0.2 rho g l0 low). The floor n0/2: a
 /// splash or a corner particle is not pushed harder than twice eq 4.

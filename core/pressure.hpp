@@ -80,7 +80,7 @@ struct PressureSettings {
   /// adds (alpha/dt^2) P^n to the right-hand side as well: a pressure that
   /// does not change in time is the incompressible one at any dt, and only
   /// a pressure that jumps within a few steps (an impact) is cushioned, over
-  /// the time sound crosses the particles (docs/pressure.md, seventh round).
+  /// the time sound crosses the particles (docs/pressure.md).
   bool compressibility_continuity = false;
   double cg_tolerance = 1e-8;     ///< relative residual |b - A P| / |b|, for every linear solver
   int cg_max_iterations = 2000;
@@ -98,7 +98,7 @@ struct PressureSettings {
   /// particle stands delta l0 below the body's own surface, and the water's
   /// value there overstates the body's pressure at every depth by
   /// (rho - rho_b) |g| delta l0, which sinks the body by delta l0 (1 -
-  /// rho_b/rho) (docs/pressure.md, fifth round) [Pa per kg/m^3 = m^2/s^2].
+  /// rho_b/rho) (docs/pressure.md) [Pa per kg/m^3 = m^2/s^2].
   double surface_head = 0.0;
   /// Free-surface particles' pressure (solver.free_surface_pressure).
   /// false ("dirichlet", eq 13): P = rho surface_head, not an unknown.
@@ -109,7 +109,7 @@ struct PressureSettings {
   /// source's rate term alone: their number density is short of n0 by
   /// the kernel's truncation, not by compression, so the density term
   /// would pull them below zero. This gives the surface row a pressure
-  /// that resists its own compression (docs/pressure.md, twelfth round).
+  /// that resists its own compression (docs/pressure.md).
   bool surface_solved = false;
 };
 

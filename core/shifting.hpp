@@ -21,7 +21,7 @@
 // part of its neighbours too, so there the sum points up, toward the
 // surface, and step after step lifts that layer into the unshifted surface
 // row, raising the water's level and the pressure beneath (the dam break's
-// wall pressure after the impact, docs/pressure.md, ninth round).
+// wall pressure after the impact, docs/pressure.md).
 // `surface_band = false` leaves that layer unshifted as well. (Keeping
 // only the part along the surface, as Lind, Xu, Stansby & Rogers 2012,
 // J. Comput. Phys. 231, 1499, do with a normal from the concentration

@@ -1,7 +1,7 @@
 #pragma once
 // The corrected pressure gradient and dynamic stabilisation, the pair the
 // improved-MPS literature uses in place of Koshizuka's minimum-pressure
-// gradient and collision model (issue 10's list of schemes).
+// gradient and collision model (the list of schemes).
 //
 // Corrected gradient (Khayyer & Gotoh 2011, J. Comput. Phys. 230, 3093,
 // their eq 23, after Randles & Libersky 1996): eq 4 with P_i in place of
@@ -15,7 +15,7 @@
 // neighbours (eq 4 is exact only for a full, regular one: C_i = d I then).
 // It is not repulsive: P_j - P_i takes both signs, so nothing in it stops
 // two particles from closing in, which is why the correction alone made
-// still water unstable (issue 10).
+// still water unstable.
 //
 // Dynamic stabilisation after Tsuruta, Khayyer & Gotoh (2013), Comput.
 // Fluids 82, 158: a pair closer than d_DS gets the momentum-conserving

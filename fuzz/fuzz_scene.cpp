@@ -1,7 +1,7 @@
 // libFuzzer target on the scene reader and validator: what `mps2d run`
 // does with a scene before it writes anything (parseScene, then buildScene).
 //
-// The requirement (issue 9) is: no crash, no hang, no exit other than 0 or 2.
+// The requirement is: no crash, no hang, no exit other than 0 or 2.
 // app/main.cpp maps mps2d::InputError to exit 2 and any other exception to
 // exit 1, so here an InputError is an accepted outcome and every other
 // exception aborts (libFuzzer then saves the input as a crash). Hangs are

@@ -44,8 +44,8 @@ if(MPS2D_SANITIZE STREQUAL "")
   set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
-# The Python package (python/, issue 11) installed into a fresh venv as the
-# README says, its readers checked against the CSV and HDF5 of a tiny run and
+# The Python package (python/) installed into a fresh venv as the
+# docs/output.md says, its readers checked against the CSV and HDF5 of a tiny run and
 # its plots written (tests/test_python_package.sh; about 20 s of CPU, half of
 # it making the venv and installing into it). Label python: neither a unit
 # test (the sanitizer stage runs -L unit) nor a validation. Skipped (77)
@@ -55,7 +55,7 @@ add_test(NAME python_package
 set_tests_properties(python_package PROPERTIES
   LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
 
-# benchmarks/water_arrangement.py (docs/pressure.md, eleventh round) on a
+# benchmarks/water_arrangement.py (docs/pressure.md) on a
 # tiny still-water run, against the start lattice's analytical figures
 # (tests/test_water_arrangement.sh; a few seconds). Label python; skipped (77)
 # without Debian's python3-numpy, -h5py or -scipy.

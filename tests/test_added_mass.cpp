@@ -1,5 +1,5 @@
-// The added-mass correction of the equation-of-motion body (issue 8,
-// bodies/equation_of_motion.hpp): (M + M_a) a = F + m g + F_r + M_a a^n.
+// The added-mass correction of the equation-of-motion body
+// (bodies/equation_of_motion.hpp): (M + M_a) a = F + m g + F_r + M_a a^n.
 //
 // The toy: a body on a spring in a "fluid" whose force is the staggered
 // coupling's, F^n = -m_a a^n (the fluid's answer to the previous step's

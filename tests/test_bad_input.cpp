@@ -1,4 +1,4 @@
-// Bad input (issue 9): every kind of input that cannot make a meaningful run
+// Bad input: every kind of input that cannot make a meaningful run
 // is refused with exit code 2 and a message that names it (file, key and
 // value, or section and numbers), before any work; nothing is left behind.
 //

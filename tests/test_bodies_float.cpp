@@ -311,7 +311,7 @@ TEST_P(FloatValidation, HeldAtDraftForceEqualsBuoyancy) {
   report(tag + "mean Fy over [1, 2] s / rho g W (head - bottom)", fy / buoyancy);
   report(tag + "mean Fy over [1, 2] s / weight", fy / kWeight);
   report(tag + "mean Mz over [1, 2] s [N m/m]", meanOver(r, 1.0, 2.0, [](const Sample& x) { return x.Mz; }));
-  // Issue 10's noise figures (reported, not checked: the goal is a standard
+  // The noise figures (reported, not checked: the goal is a standard
   // deviation of 1 % of the weight; the equation of motion measures about
   // 3-4 %, the passive solid about 2.5 %).
   const double fy_rms = std::sqrt(meanOver(r, 1.0, 2.0, [fy](const Sample& x) { return (x.Fy - fy) * (x.Fy - fy); }));

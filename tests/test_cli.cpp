@@ -228,7 +228,7 @@ TEST_F(CliTest, FailedRunExitsOneAndKeepsTheFile) {
   EXPECT_TRUE(has(r.err, "dambreak.h5")) << r.err;
 }
 
-// Progress in a batch log (issue 11): with stderr not a terminal, a run
+// Progress in a batch log: with stderr not a terminal, a run
 // prints a whole line at every 5 % of its simulated interval (time, rate,
 // ETA), 19 lines for a run from 0 to the end; --quiet prints none.
 // Reference: the Progress class in app/runner.cpp.

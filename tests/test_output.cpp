@@ -689,7 +689,7 @@ TEST(RunWriter, MoveKeepsTheFileOpen) {
   expectSeries(fid, 2);
 }
 
-// ============================================================== self-describing file (issue 11)
+// ============================================================== self-describing file
 
 namespace {
 

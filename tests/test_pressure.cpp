@@ -471,7 +471,7 @@ TEST(PressureEquation, SolvedSurfaceRowsCarryTheAirTermAndKeepASymmetricDefinite
 // on the body's surface particles (the first version of the option) makes
 // the body's pressure at every depth (rho - rho_b) |g| delta l0 too high
 // against the water's, which sank the held barge's buoyancy 5 % short
-// under the corrected gradient (docs/pressure.md, fifth round). Exact to
+// under the corrected gradient (docs/pressure.md). Exact to
 // round-off: the value is assigned, not solved.
 TEST(PressureEquation, SurfaceDepthCarriesEachMaterialsOwnWeight) {
   const double g = 9.81, l0 = 0.01, delta = 0.5;

@@ -81,7 +81,7 @@ TEST(PressureAnalysis, ImpactWindowPeakIgnoresAOneStepSpike) {
 }
 
 TEST(PressureAnalysis, MedianOfTheFiniteValues) {
-  // The dam-break ensemble's figures (docs/pressure.md, seventh round).
+  // The dam-break ensemble's figures (docs/pressure.md).
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(median({5.0, 1.0, 3.0}), 3.0);
   EXPECT_EQ(median({4.0, 1.0, 3.0, 2.0}), 2.5);

@@ -562,7 +562,7 @@ TEST(SceneBuild, StillTankHasNoDriver) {
   EXPECT_TRUE(b.sim->drivers().empty());
 }
 
-// One source of defaults (issue 11): a scene that sets nothing optional runs
+// One source of defaults: a scene that sets nothing optional runs
 // the method a default-constructed SimulationSettings describes, field by
 // field, so the library used directly and the command line agree. Fails when
 // a key's declared default and its struct field drift apart.

@@ -1,4 +1,4 @@
-// Issue 8, stiff moorings: springs whose natural period is far below the
+// Stiff moorings: springs whose natural period is far below the
 // fluid step. The explicit schemes' stiffness check (explicit_schemes.hpp:
 // sub-step <= 0.8 x the linear stability limit, or a clean failure), CVODE
 // BDF at the fluid step against the exact spring-mass-damper solution under

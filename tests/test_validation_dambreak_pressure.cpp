@@ -20,14 +20,14 @@
 // - the impulse, the integral of P* dt* over t* = 0.5 (87 ms) from the
 //   arrival (analysis::impactFigures): within 25 % of this run's 0.823.
 //   Measured 0.734 at the scene's step; 0.717 the median of nine runs with
-//   the step spread over +-5 % (docs/pressure.md, seventh round), 0.67-0.72
+//   the step spread over +-5 % (docs/pressure.md), 0.67-0.72
 //   under every scheme measured.
 // Not checked, reported: the first impact's peak. mps2d's is 10.6 at
 // l0 = 0.01 m (8.9 at 0.005 m) against 3.04 in this run and a median of 3.12
 // (2.5-97.5 %: 2.56-4.46) over the experiment's 100 runs. It is chaotic:
-// runs whose step differs by 1-5 % peak between 4.6 and 23 (seventh round),
+// runs whose step differs by 1-5 % peak between 4.6 and 23 (docs/pressure.md),
 // and it is the impulse over one step, falling as the step grows, while the
-// arrival, impulse and post-impact pressure converge with l0 (tenth round).
+// arrival, impulse and post-impact pressure converge with l0 (docs/pressure.md).
 #include <gtest/gtest.h>
 #include <unistd.h>
 

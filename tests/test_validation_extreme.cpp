@@ -1,4 +1,4 @@
-// Extreme cases (issue 8): four shipped scenes, each run through with both
+// Extreme cases: four shipped scenes, each run through with both
 // body models (passive_solid; equation_of_motion, symplectic_euler), each
 // against a reference that would fail if the physics were wrong. All at
 // l0 = 0.02 m; about 100 s of CPU in all (ctest runs each TEST alone).

@@ -10,8 +10,8 @@
 //   cg_ichol is not held to the bound: on the fine scene it was 0.94 % off at
 //   one point (the coarse scene: 0.000 %), so it stays an option only.
 // - A Courant number of 0.4 against the scenes' 0.2 (time.courant, with the
-//   largest step time.dt doubled; about half the steps, docs/benchmarks.md,
-//   eighth round). This one is a discretisation change, not round-off, and
+//   largest step time.dt doubled; about half the steps, docs/benchmarks.md).
+//   This one is a discretisation change, not round-off, and
 //   the front's farthest particle moves by more than 0.5 % under a 5 %
 //   change of the step alone: the bound is that spread (compareCourant).
 #include <gtest/gtest.h>

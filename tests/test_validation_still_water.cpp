@@ -110,7 +110,7 @@ TEST(StillWaterValidation, HydrostaticPressureRestAndLevel) {
 }
 
 // The settled water's volume under solver.reference_lattice = hexagonal
-// (docs/pressure.md, eleventh round). Reference: an incompressible liquid
+// (docs/pressure.md). Reference: an incompressible liquid
 // keeps its volume, so once the square start lattice has rearranged, the
 // interior's particles must still take l0^2 each.
 // The figure is the area per particle in a box of the interior (x 0.1-0.6 m,
@@ -154,7 +154,7 @@ TEST(StillWaterValidation, HexagonalReferenceKeepsTheSettledInteriorsArea) {
 
 // The solved free surface (solver.free_surface_pressure = solved, with
 // solver.surface_gradient = own_density and the hexagonal reference;
-// docs/pressure.md, twelfth round). Reference: still water keeps its
+// docs/pressure.md). Reference: still water keeps its
 // volume, so its level stays at the 0.300 m column it started as, and its
 // pressure is hydrostatic below that level, P = rho g (0.300 - y).
 // With eq 13's Dirichlet surface the top row is not held by the pressure

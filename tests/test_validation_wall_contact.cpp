@@ -1,4 +1,4 @@
-// A body driven against the tank wall (issue 8, "extreme cases"):
+// A body driven against the tank wall ("extreme cases"):
 // data/body_hits_wall.ini throws a barge (0.12 x 0.06 m, 500 kg/m^3) through
 // the air at vx = 1 m/s against the right wall of its tank (inner face
 // x = 0.6 m), l0 = 0.02 m. The reference is what a wall is: the body must
