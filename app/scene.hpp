@@ -72,17 +72,9 @@ struct ParticleEstimate {
   std::vector<std::pair<std::string, double>> parts;  ///< "tank.main", count
   double bytes = 0.0;                                 ///< total * kBytesPerParticle
 };
-/// Peak resident memory per particle. Measured 2026-12-24 (peak RSS of
-/// `mps2d run data/dambreak_large.ini --set domain.l0=L --set
-/// time.end_time=0.006 --set output.snapshot_interval=0.002 --threads 1`,
-/// cg_amg, as `auto` picks it): 47,208, 92,436, 304,384 and 1,118,872 KiB
-/// (GNU time's "kbytes") at 7,032, 24,032, 88,032 and 336,032 particles,
-/// that is 2.7, 3.4 and 3.4 kB (1000 bytes) per added particle between them
-/// and 3.41 kB per particle at the largest; a second thread added a fixed
-/// 18 MiB at 88,032. Rounded up to 3.5 kB: the check is for scenes of
-/// millions of particles, where the fixed costs no longer count. (The
-/// earlier 1 kB was measured before the multigrid solver, whose hierarchy
-/// and kept matrices are most of the difference.)
+/// Peak resident memory per particle: with the multigrid solver the large
+/// dam break peaked at 3.41 kB a particle at 336,032 particles, 3.4 kB per
+/// added particle from 24,000 up (docs/running.md, "Bad input"); rounded up.
 constexpr double kBytesPerParticle = 3500.0;
 ParticleEstimate estimateParticles(const SceneDescription& d);
 
