@@ -313,10 +313,10 @@ std::vector<Case> cases() {
        {"link is a symbolic link to nowhere", "does not exist"}, "", "ln -s nowhere link"},
       {"files", "an output folder name of 300 characters", kStill, "run scene.ini -q -o " + std::string(300, 'd'), 2,
        {"characters, past the file system's limit of 255"}},
-      {"files", "an output path of 4100 characters", kStill,
+      {"files", "an output path of 5025 characters", kStill,
        "run scene.ini -q -o " + [] {
-         std::string p;
-         for (int i = 0; i < 20; ++i) p += std::string(200, 'd') + "/";
+         std::string p;  // past PATH_MAX whatever the temporary folder's own path
+         for (int i = 0; i < 25; ++i) p += std::string(200, 'd') + "/";
          return p;
        }(),
        2, {"the path of the run's files would be", "past the system's limit of 4095"}},
