@@ -83,18 +83,21 @@ configure_file(core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/mps2d/version.h
 if(BUILD_TESTING)
   enable_testing()
 endif()
+add_subdirectory(config)
 add_subdirectory(core)
 add_subdirectory(integrators)
+add_subdirectory(waves)
+add_subdirectory(output)
 add_subdirectory(bodies)
+add_subdirectory(analysis)
 add_subdirectory(app)
 if(MPS2D_FUZZ)
   add_subdirectory(fuzz)
-  # Only what mps2d links against (mps2d_analysis) is built from here.
-  add_subdirectory(benchmarks EXCLUDE_FROM_ALL)
 else()
   if(BUILD_TESTING)
     add_subdirectory(tests)
   endif()
+  add_subdirectory(studies)
   add_subdirectory(benchmarks)
 endif()
 
@@ -106,7 +109,7 @@ if(NOT MPS2D_FUZZ)
   set(MPS2D_INSTALL_SCRIPTSDIR ${CMAKE_INSTALL_DATADIR}/mps2d/scripts)
   set(MPS2D_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/mps2d/data)
   set(MPS2D_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/mps2d)
-  install(TARGETS mps2d_core mps2d_integrators mps2d_bodies mps2d_app mps2d_analysis mps2d_all
+  install(TARGETS mps2d_config mps2d_core mps2d_integrators mps2d_waves mps2d_output mps2d_bodies mps2d_app mps2d_analysis mps2d_all
                   mps2d bench_fluid compare_bodies flume_sweep
           EXPORT mps2dTargets
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
@@ -115,11 +118,12 @@ if(NOT MPS2D_FUZZ)
   # The headers keep the source tree's layout, so that #include "core/..."
   # works the same in-tree and against an installed mps2d (the targets'
   # INSTALL_INTERFACE include directory is include/mps2d).
-  foreach(dir core integrators bodies app benchmarks)
+  foreach(dir config core integrators waves output bodies app analysis studies benchmarks)
     install(DIRECTORY ${dir}/ DESTINATION ${MPS2D_INSTALL_INCLUDEDIR}/${dir} FILES_MATCHING PATTERN "*.hpp")
   endforeach()
   install(FILES ${CMAKE_BINARY_DIR}/generated/mps2d/version.hpp DESTINATION ${MPS2D_INSTALL_INCLUDEDIR}/mps2d)
-  file(GLOB MPS2D_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*.py ${PROJECT_SOURCE_DIR}/benchmarks/*.py)
+  file(GLOB MPS2D_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*.py ${PROJECT_SOURCE_DIR}/studies/*.py
+                                          ${PROJECT_SOURCE_DIR}/benchmarks/*.py)
   install(PROGRAMS ${MPS2D_SCRIPTS} DESTINATION ${MPS2D_INSTALL_SCRIPTSDIR})
   install(DIRECTORY data/ DESTINATION ${MPS2D_INSTALL_DATADIR})
   install(EXPORT mps2dTargets NAMESPACE mps2d:: DESTINATION ${MPS2D_INSTALL_CMAKEDIR})

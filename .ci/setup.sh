@@ -8,7 +8,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 PKGS=(build-essential cmake libeigen3-dev libsundials-dev libboost-program-options-dev libhypre-dev libsuitesparse-dev
       libhdf5-dev libgtest-dev python3-matplotlib python3-h5py python3-numpy python3-scipy python3-venv python3-pip python3-setuptools
       parallel  # the Table 1 sweep's split-run-collect test (GNU parallel)
-      procps  # pgrep/pkill in benchmarks/test_compare_bodies.sh (not in a minimal Debian image)
+      procps  # pgrep/pkill in studies/test_compare_bodies.sh (not in a minimal Debian image)
       paraview python3-paraview xvfb xauth  # tests/test_paraview.sh: pvpython (python3-paraview, only recommended by paraview) reads the XDMF, renders under xvfb-run
       clang libclang-rt-14-dev libomp-dev)  # fuzz build: clang, libFuzzer + sanitizer runtimes, clang's OpenMP
 missing=()

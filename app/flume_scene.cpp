@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "core/damping_zone.hpp"
-#include "core/piston_wavemaker.hpp"
-#include "core/wave_gauges.hpp"
-#include "core/wave_theory.hpp"
+#include "waves/damping_zone.hpp"
+#include "waves/piston_wavemaker.hpp"
+#include "core/sampling.hpp"
+#include "waves/wave_theory.hpp"
 #include "scene.hpp"
 
 namespace mps2d::flume {

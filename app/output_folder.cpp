@@ -18,8 +18,8 @@
 
 #include "app/run_checkpoint.hpp"
 #include "core/checkpoint.hpp"
-#include "core/options.hpp"
-#include "core/output.hpp"
+#include "config/options.hpp"
+#include "output/output.hpp"
 
 namespace mps2d {
 

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "core/options.hpp"
-#include "core/output.hpp"
+#include "config/options.hpp"
+#include "output/output.hpp"
 #include "mps2d/version.hpp"
 
 namespace mps2d {

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "app/run_checkpoint.hpp"
-#include "core/output.hpp"
+#include "output/output.hpp"
 #include "mps2d/version.hpp"
 
 namespace mps2d {

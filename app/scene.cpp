@@ -309,7 +309,7 @@ std::string columnExample(const std::string& kind, const std::string& inst) {
 
 /// A section NAME ends up in series column names (gauge_NAME, probe_NAME,
 /// NAME_x: app/runner.cpp seriesLayout), which are HDF5 dataset names and
-/// CSV header fields. RunWriter (core/output.cpp) refuses '/', ',', '"' and
+/// CSV header fields. RunWriter (output/output.cpp) refuses '/', ',', '"' and
 /// control characters in a column; python/mps2d/io.py splits the CSV header
 /// at ',' and reads a '.' as the old separator; a space or other punctuation
 /// would need quoting wherever the column is named (numpy, shells, ParaView).

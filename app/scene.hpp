@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "core/floating_body.hpp"
-#include "core/options.hpp"
+#include "config/options.hpp"
 #include "core/simulation.hpp"
-#include "core/wave_gauges.hpp"
+#include "core/sampling.hpp"
 
 namespace mps2d {
 
@@ -41,7 +41,7 @@ struct SceneDescription {
   /// "mps2d: warning: " the program prints before it.
   std::vector<std::string> warnings;
   /// Every resolved option as "key = value", sorted by key (optionValueText
-  /// in core/options.hpp gives the values).
+  /// in config/options.hpp gives the values).
   std::string resolvedOptions() const;
 };
 

@@ -10,7 +10,7 @@
 #include "bodies/body_options.hpp"
 #include "bodies/restraints.hpp"
 #include "bodies/rigid_math.hpp"
-#include "core/wave_theory.hpp"
+#include "waves/wave_theory.hpp"
 #include "flume_scene.hpp"
 #include "scene.hpp"
 
@@ -128,7 +128,7 @@ struct Rule {
   Found (*test)(const Scene& s, const std::string& pre);
 };
 
-// ---- [wavemaker.NAME] (app/flume_scene.cpp, core/piston_wavemaker.hpp)
+// ---- [wavemaker.NAME] (app/flume_scene.cpp, waves/piston_wavemaker.hpp)
 
 struct Paddle {
   double x = 0, y = 0, w = 0, h = 0, face = 0;
@@ -302,7 +302,7 @@ const std::vector<Rule>& wavemakerRules() {
   return r;
 }
 
-// ---- [absorber.NAME] (core/damping_zone.hpp)
+// ---- [absorber.NAME] (waves/damping_zone.hpp)
 
 struct Zone {
   double start = 0, end = 0, length = 0;  ///< sigma rises from start to end [m]
@@ -385,7 +385,7 @@ const std::vector<Rule>& absorberRules() {
   return r;
 }
 
-// ---- [gauge.NAME], [probe.NAME] (core/wave_gauges.hpp)
+// ---- [gauge.NAME], [probe.NAME] (core/sampling.hpp)
 
 // Outside every tank a gauge finds no particle: a column of NaN.
 Found gaugeInTank(const Scene& s, const std::string& pre) {
@@ -457,7 +457,7 @@ bodies::BodySpec specOf(const Scene& s, const std::string& pre) {
 }
 
 // The lightest body any model was measured to run: docs/stability.md, "The
-// added-mass limit" (benchmarks/added_mass_limit bisects down to 0.005, the
+// added-mass limit" (studies/added_mass_limit bisects down to 0.005, the
 // equations of motion with the added-mass remedy are stable there; nothing
 // was measured below). A body lighter than that is not a plausible body.
 constexpr double kLightestRatio = 0.005;

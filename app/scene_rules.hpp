@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "core/options.hpp"
+#include "config/options.hpp"
 
 namespace mps2d {
 

@@ -41,9 +41,9 @@
 #include <vector>
 
 #include "app/scene.hpp"
-#include "benchmarks/cli.hpp"
+#include "config/cli.hpp"
 #include "benchmarks/machine_ceilings.hpp"
-#include "benchmarks/pressure_analysis.hpp"
+#include "analysis/pressure_analysis.hpp"
 #include "app/wait_policy.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "benchmarks/pressure_analysis.hpp"
+#include "analysis/pressure_analysis.hpp"
 
 namespace mps2d::bench {
 

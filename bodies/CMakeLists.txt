@@ -8,5 +8,5 @@ add_library(mps2d_bodies ${MPS2D_BODY_SOURCES})
 add_library(mps2d::bodies ALIAS mps2d_bodies)
 set_target_properties(mps2d_bodies PROPERTIES EXPORT_NAME bodies)
 target_link_libraries(mps2d_bodies
-  PUBLIC mps2d::core mps2d::integrators
+  PUBLIC mps2d::core mps2d::config mps2d::integrators
   PRIVATE $<BUILD_INTERFACE:mps2d_warnings>)

@@ -10,7 +10,7 @@
 #include "bodies/restraints.hpp"
 #include "bodies/rigid_body.hpp"
 #include "bodies/wall_contact.hpp"
-#include "core/options.hpp"
+#include "config/options.hpp"
 
 namespace mps2d::bodies {
 

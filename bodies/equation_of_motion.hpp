@@ -59,7 +59,7 @@
 #include "bodies/restraints.hpp"
 #include "bodies/rigid_body.hpp"
 #include "core/floating_body.hpp"
-#include "core/options.hpp"
+#include "config/options.hpp"
 #include "integrators/ode_integrator.hpp"
 
 namespace mps2d::bodies {

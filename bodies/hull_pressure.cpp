@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "bodies/rigid_math.hpp"
-#include "core/wave_gauges.hpp"
+#include "core/sampling.hpp"
 
 namespace mps2d::bodies {
 

@@ -26,7 +26,7 @@
 //              and never below zero. In a hydrostatic field this is exact.
 //  - Band:     P at the face centre from the fluid particles within 3 l0 of
 //              it: the linear moving-least-squares estimate of the pressure
-//              probes (core/wave_gauges.hpp), never below zero. It uses the
+//              probes (core/sampling.hpp), never below zero. It uses the
 //              fluid's pressures over a band about three particles deep
 //              instead of one hull particle's (the single
 //              particle's pressure carries the particle-to-particle noise

@@ -14,7 +14,7 @@
 #include "bodies/body_options.hpp"
 #include "bodies/rigid_body.hpp"
 #include "core/floating_body.hpp"
-#include "core/options.hpp"
+#include "config/options.hpp"
 
 namespace mps2d::bodies {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/floating_body.hpp"
-#include "core/options.hpp"
+#include "config/options.hpp"
 
 namespace mps2d::bodies {
 

@@ -11,10 +11,9 @@ target_include_directories(mps2d_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mps2d>)
-# HDF5::HDF5 (FindHDF5) carries the C and C++ libraries, include directories
-# and definitions. Only linear_solvers.cpp sees hypre, MPI and CHOLMOD; a
+# Only linear_solvers.cpp sees hypre, MPI and CHOLMOD; a
 # static mps2d_core still passes them to whoever links it (LINK_ONLY in the
 # export), which is why the package config finds them again.
 target_link_libraries(mps2d_core
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Boost::program_options HDF5::HDF5
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE $<BUILD_INTERFACE:mps2d_warnings> mps2d_dep::hypre mps2d_dep::cholmod MPI::MPI_CXX)

@@ -4,7 +4,7 @@
 // before floating bodies impose their rigid motion (Simulation::step). It is
 // how forcings that are not part of the seed's momentum equation (eq 2)
 // enter the step without the core naming them: the wave absorber's damping
-// zone (core/damping_zone.hpp) is one. A forcing must leave positions,
+// zone (waves/damping_zone.hpp) is one. A forcing must leave positions,
 // pressures and non-fluid particles alone: the neighbour list and the body
 // models rely on it.
 #include <string>

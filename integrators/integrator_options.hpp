@@ -1,7 +1,7 @@
 #pragma once
 // The user-facing settings of a body's integrator, read from the scene under
 // the body's prefix (e.g. "body.0.integrator.rtol").
-#include "core/options.hpp"
+#include "config/options.hpp"
 
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures of the floating-body comparison (benchmarks/compare_bodies):
+"""Figures of the floating-body comparison (studies/compare_bodies):
 
     plot_comparison.py OUT          # OUT as given to compare_bodies --out
 
@@ -125,7 +125,7 @@ def main():
             mps2d.find_run(out)
         except mps2d.RunNotFound as e:
             print(f"plot_comparison.py: {out}: no comparison here (no summary.csv or sweep.csv from "
-                  f"benchmarks/compare_bodies), and no run either: {e}", file=sys.stderr)
+                  f"studies/compare_bodies), and no run either: {e}", file=sys.stderr)
             return 2
         print(f"plot_comparison.py: {out} is one run, not a comparison (no summary.csv or sweep.csv): "
               "plotting its series with mps2d.plot_run", file=sys.stderr)

@@ -55,7 +55,7 @@ add_test(NAME python_package
 set_tests_properties(python_package PROPERTIES
   LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
 
-# benchmarks/water_arrangement.py (docs/pressure.md) on a
+# studies/water_arrangement.py (docs/pressure.md) on a
 # tiny still-water run, against the start lattice's analytical figures
 # (tests/test_water_arrangement.sh; a few seconds). Label python; skipped (77)
 # without Debian's python3-numpy, -h5py or -scipy.

@@ -1,5 +1,5 @@
 #pragma once
-// Reading a run's HDF5 file from tests (core/output.hpp's layout), without
+// Reading a run's HDF5 file from tests (output/output.hpp's layout), without
 // file locking, as the writer disables it too.
 #include <hdf5.h>
 

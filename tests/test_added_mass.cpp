@@ -280,7 +280,7 @@ TEST(AddedMass, SetterRefusesNegativeValues) {
 }
 
 // ---- A coupled run (about 2 s): the tethered submerged box of
-// benchmarks/added_mass_limit.cpp (--case submerged) at density ratio 0.1,
+// studies/added_mass_limit.cpp (--case submerged) at density ratio 0.1,
 // m = 2 kg/m against a heave added mass of about 31 kg/m or more.
 
 std::string submergedScene(double ratio, const std::string& added_mass, double end_time, double vy) {

@@ -7,7 +7,7 @@
 // code, the message (stderr, or stdout for --help) and that the folder's
 // contents are unchanged afterwards (no output folder, no stray file) and
 // that an -o target outside it was not made. References: the contracts in
-// app/scene.hpp (readScene, checkGeometry), core/options.hpp (requireFinite,
+// app/scene.hpp (readScene, checkGeometry), config/options.hpp (requireFinite,
 // getWholeSpacings) and app/main.cpp (threads, output folder, help).
 //
 // MPS2D_BAD_INPUT_TABLE=FILE writes the markdown table (input, exit code,

@@ -48,7 +48,7 @@
 #include "app/runner.hpp"
 #include "app/scene.hpp"
 #include "core/checkpoint.hpp"
-#include "core/options.hpp"
+#include "config/options.hpp"
 
 // The passive_solid_amg_reuse case runs cg_amg, which starts MPI: LeakSanitizer
 // off for this executable (see the header).

@@ -1,6 +1,6 @@
 // The mps2d command line (app/main.cpp), run as a real process: usage, exit
 // codes (0 success, 1 the run failed, 2 bad input), error messages on stderr,
-// and the run files (core/output.hpp: STEM.h5 with root attribute `status`,
+// and the run files (output/output.hpp: STEM.h5 with root attribute `status`,
 // STEM.xdmf, STEM_series.csv with a row for t = 0 and one per step when
 // series_every = 1).
 //

@@ -1,4 +1,4 @@
-// The wave absorber's damping zone (core/damping_zone.hpp): the profile of
+// The wave absorber's damping zone (waves/damping_zone.hpp): the profile of
 // sigma(x), the exact per-step factor exp(-sigma dt) on free fluid in the
 // zone and nothing else, the momentum it removes (the drag impulse), and in
 // a small tank: a sloshing disturbance decays much faster with the zone.
@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "app/scene.hpp"
-#include "core/damping_zone.hpp"
-#include "core/wave_theory.hpp"
+#include "waves/damping_zone.hpp"
+#include "waves/wave_theory.hpp"
 
 using namespace mps2d;
 

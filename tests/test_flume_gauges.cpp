@@ -1,4 +1,4 @@
-// Wave gauges and pressure probes (core/wave_gauges.hpp): the kernel's
+// Wave gauges and pressure probes (core/sampling.hpp): the kernel's
 // lattice normalisation; the free-surface level of a still lattice block, of
 // a tilted (sheared) block, with spray above it and over a dry column; the
 // pressure of a hydrostatic field inside, at the bed and above the water;
@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "app/scene.hpp"
-#include "core/wave_gauges.hpp"
+#include "core/sampling.hpp"
 
 using namespace mps2d;
 

@@ -15,9 +15,9 @@
 #include "bodies/equation_of_motion.hpp"
 #include "bodies/passive_solid.hpp"
 #include "bodies/rigid_math.hpp"
-#include "core/damping_zone.hpp"
-#include "core/piston_wavemaker.hpp"
-#include "core/wave_theory.hpp"
+#include "waves/damping_zone.hpp"
+#include "waves/piston_wavemaker.hpp"
+#include "waves/wave_theory.hpp"
 
 using namespace mps2d;
 

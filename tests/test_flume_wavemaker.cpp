@@ -1,12 +1,12 @@
-// The piston wavemaker (core/piston_wavemaker.hpp): its particles follow the
-// analytic piston motion of core/wave_theory.hpp, the acceleration is the
+// The piston wavemaker (waves/piston_wavemaker.hpp): its particles follow the
+// analytic piston motion of waves/wave_theory.hpp, the acceleration is the
 // derivative of the velocity, maxSpeed bounds the speed, and the stroke
 // made from a target height is the Biesel stroke.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/piston_wavemaker.hpp"
+#include "waves/piston_wavemaker.hpp"
 #include "core/simulation.hpp"
 
 using namespace mps2d;

@@ -1,4 +1,4 @@
-// analysis::gridConvergence (benchmarks/grid_convergence.hpp) against
+// analysis::gridConvergence (analysis/grid_convergence.hpp) against
 // results with a known discretisation error, f(h) = f0 + C h^p: the
 // observed order is p, the Richardson extrapolation f0 and the GCI of
 // Roache (1994) / Celik et al. (2008) 1.25 |f1 - f2| / |f1| / (r^p - 1),
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "benchmarks/grid_convergence.hpp"
+#include "analysis/grid_convergence.hpp"
 
 using mps2d::analysis::gridConvergence;
 

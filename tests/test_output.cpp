@@ -31,8 +31,8 @@
 #include "app/runner.hpp"
 #include "app/scene.hpp"
 #include "bodies/registry.hpp"
-#include "core/options.hpp"
-#include "core/output.hpp"
+#include "config/options.hpp"
+#include "output/output.hpp"
 #include "core/particles.hpp"
 #include "integrators/registry.hpp"
 

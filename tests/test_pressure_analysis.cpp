@@ -1,4 +1,4 @@
-// The pressure-scheme benchmark's analysis (benchmarks/pressure_analysis) on
+// The pressure-scheme benchmark's analysis (analysis/pressure_analysis) on
 // synthetic signals whose answers are known exactly: impact figures of a
 // made-up wall record, standing-wave modes of a sampled surface, the period
 // and damping ratio of a damped cosine, time-weighted window statistics.
@@ -10,7 +10,7 @@
 #include <limits>
 #include <functional>
 
-#include "benchmarks/pressure_analysis.hpp"
+#include "analysis/pressure_analysis.hpp"
 
 using namespace mps2d::analysis;
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "benchmarks/roll_analysis.hpp"
+#include "analysis/roll_analysis.hpp"
 
 using namespace mps2d::analysis;
 

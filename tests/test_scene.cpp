@@ -2,7 +2,7 @@
 // file, key and value; command-line overrides; the option listing; and the
 // geometry buildScene makes from a scene.
 //
-// References: the contract in app/scene.hpp and core/options.hpp (InputError
+// References: the contract in app/scene.hpp and config/options.hpp (InputError
 // names file, key and value); the geometry rules written in scene.cpp
 // (SolidBuilder::tank: walls at x0 - (k+1/2) l0, layer = Chebyshev distance
 // from the inner box minus one, open top, dummy layers = floor(re_n)); and

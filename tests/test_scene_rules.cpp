@@ -5,7 +5,7 @@
 // without running the binary (tests/test_bad_input.cpp runs the binary on
 // the refusals). A warning's silencing key [checks] is tested too. The
 // numbers at the edges come from the same theory the rules use
-// (core/wave_theory.hpp), so "just inside" is a few millimetres inside.
+// (waves/wave_theory.hpp), so "just inside" is a few millimetres inside.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +21,7 @@
 
 #include "app/scene.hpp"
 #include "app/scene_rules.hpp"
-#include "core/wave_theory.hpp"
+#include "waves/wave_theory.hpp"
 
 using namespace mps2d;
 

@@ -1,4 +1,4 @@
-// The stability map's classifier (benchmarks/stability_classify) on
+// The stability map's classifier (analysis/stability_classify) on
 // synthetic records: each class (stable, diverged with each check, the body
 // kick, capsized, left the tank, timeout, crash), the order in which they
 // are decided, and the parsing of the runs' own diagnostics (the messages
@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "benchmarks/stability_classify.hpp"
+#include "analysis/stability_classify.hpp"
 
 using namespace mps2d::stability;
 

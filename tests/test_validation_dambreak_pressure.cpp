@@ -41,7 +41,7 @@
 
 #include "app/runner.hpp"
 #include "app/scene.hpp"
-#include "benchmarks/pressure_analysis.hpp"
+#include "analysis/pressure_analysis.hpp"
 #include "validation_support.hpp"
 
 namespace fs = std::filesystem;

@@ -2,7 +2,7 @@
 // waves of the paddle's period and about the target height, the absorber
 // takes them out, and no water gets behind the paddle.
 //
-// Reference: linear theory (core/wave_theory.hpp): T = 1.285 s (seed Table
+// Reference: linear theory (waves/wave_theory.hpp): T = 1.285 s (seed Table
 // 1, low tide, 4.0 s prototype) and H = 0.2 m at h = 0.84 m (0.82 m is not a
 // whole number of 0.04 m spacings). Tolerances: period within 2 %; height
 // at 1 m from the paddle within 30 % of 0.2 m (at 5 particles per wave
@@ -14,9 +14,9 @@
 #include <cmath>
 
 #include "app/scene.hpp"
-#include "benchmarks/roll_analysis.hpp"
-#include "benchmarks/wave_analysis.hpp"
-#include "core/piston_wavemaker.hpp"
+#include "analysis/roll_analysis.hpp"
+#include "analysis/wave_analysis.hpp"
+#include "waves/piston_wavemaker.hpp"
 
 using namespace mps2d;
 

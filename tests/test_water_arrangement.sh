@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# benchmarks/water_arrangement.py on a tiny still-water run (l0 = 0.01 m,
+# studies/water_arrangement.py on a tiny still-water run (l0 = 0.01 m,
 # snapshots at t = 0, 0.05, 0.1 s). Reference: at t = 0 the water is the
 # square start lattice, so in the interior box (x 0.05-0.65 m, y 0.03-0.2 m:
 # 60 x 17 = 1020 particles) every Voronoi cell is l0^2 (area 1.0000), the
@@ -27,7 +27,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$bin" run "$src/data/still_water.ini" --set time.end_time=0.1 --set output.snapshot_interval=0.05 \
   -o "$work/run" --quiet --threads 1 > /dev/null
-script="$src/benchmarks/water_arrangement.py"
+script="$src/studies/water_arrangement.py"
 out=$("$py" "$script" --l0 0.01 --box 0.05,0.65,0.03,0.2 --level 0.03,0.17 --level 0.53,0.67 "$work/run/still_water.h5")
 echo "$out"
 row=$(echo "$out" | awk '$1 == "0.000"')

@@ -1,4 +1,4 @@
-// Wave-gauge analysis (benchmarks/wave_analysis) on synthetic records whose
+// Wave-gauge analysis (analysis/wave_analysis) on synthetic records whose
 // heights, periods, phases, wavelengths and reflection are known exactly:
 // pure sines with and without noise, windows of non-integer numbers of
 // periods, an added second harmonic, and incident + reflected waves.
@@ -12,8 +12,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "benchmarks/wave_analysis.hpp"
-#include "core/wave_theory.hpp"
+#include "analysis/wave_analysis.hpp"
+#include "waves/wave_theory.hpp"
 
 using namespace mps2d::analysis;
 using cplx = std::complex<double>;

@@ -1,4 +1,4 @@
-// Linear wave theory and piston-wavemaker theory (core/wave_theory) against
+// Linear wave theory and piston-wavemaker theory (waves/wave_theory) against
 // the seed's Table 1, exact limits and identities.
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/wave_theory.hpp"
+#include "waves/wave_theory.hpp"
 
 using namespace mps2d::waves;
 

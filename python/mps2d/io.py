@@ -1,4 +1,4 @@
-"""Readers for one mps2d run's output (layout: core/output.hpp).
+"""Readers for one mps2d run's output (layout: output/output.hpp).
 
 A run folder holds STEM.h5 (everything), STEM.xdmf (the snapshots for
 ParaView) and STEM_series.csv (the time series as text); STEM is the scene's
