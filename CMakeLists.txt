@@ -126,6 +126,9 @@ if(NOT MPS2D_FUZZ)
                                           ${PROJECT_SOURCE_DIR}/benchmarks/*.py)
   install(PROGRAMS ${MPS2D_SCRIPTS} DESTINATION ${MPS2D_INSTALL_SCRIPTSDIR})
   install(DIRECTORY data/ DESTINATION ${MPS2D_INSTALL_DATADIR})
+  # The Python package's source (pip install PREFIX/share/mps2d/python).
+  install(DIRECTORY python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mps2d/python
+          PATTERN "__pycache__" EXCLUDE PATTERN "*.egg-info" EXCLUDE)
   install(EXPORT mps2dTargets NAMESPACE mps2d:: DESTINATION ${MPS2D_INSTALL_CMAKEDIR})
   include(CMakePackageConfigHelpers)
   configure_package_config_file(cmake/mps2dConfig.cmake.in ${CMAKE_BINARY_DIR}/mps2dConfig.cmake

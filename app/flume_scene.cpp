@@ -1,6 +1,7 @@
 #include "flume_scene.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "waves/damping_zone.hpp"
 #include "waves/piston_wavemaker.hpp"
@@ -185,6 +186,65 @@ void addInstruments(const SceneDescription& d, BuiltScene& out) {
     out.probes.emplace_back(p, Vec2(getOption<double>(vm, pre, "x"), getOption<double>(vm, pre, "y")), k,
                             ProbeSettings{getOption<int>(vm, pre, "order"), getOption<double>(vm, pre, "dry_fraction")});
   }
+}
+
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0, double e = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, e);
+  return buf;
+}
+
+/// Where absorber `pre` damps: x where sigma = 0, and x_end where it peaks.
+std::pair<double, double> absorberZone(const SceneDescription& d, const std::string& pre) {
+  const double L = absorberLength(d, OptionSource{d.path}, pre), x_end = getOption<double>(d.vm, pre, "x_end");
+  const bool plus = getOption<std::string>(d.vm, pre, "rises_towards") == "+x";
+  return {plus ? x_end - L : x_end + L, x_end};
+}
+
+}  // namespace
+
+std::vector<std::string> layoutNotes(const SceneDescription& d) {
+  std::vector<std::string> notes;
+  for (const auto& w : d.wavemakers) {
+    const std::string pre = "wavemaker." + w;
+    const auto m = motionOf(d, pre);
+    const double face = getOption<double>(d.vm, pre, "x") + getOption<double>(d.vm, pre, "width");
+    const double reach = 0.5 * std::abs(m.stroke) + std::abs(m.second_order);
+    std::string how = getOption<double>(d.vm, pre, "wave_height") > 0.0
+                          ? fmt("by the Biesel transfer for H = %.4g m, T = %.4g s, h = %.4g m, times stroke_gain %.4g",
+                                getOption<double>(d.vm, pre, "wave_height"), m.period,
+                                getOption<double>(d.vm, pre, "depth"), getOption<double>(d.vm, pre, "stroke_gain"))
+                          : std::string("as given");
+    notes.push_back(pre + ": stroke S = " + fmt("%.4g m (", m.stroke) + how + "); the face at x = " +
+                    fmt("%.6g m travels %.4g m either way, so the paddle needs %.4g m clear behind its back", face,
+                        reach, reach));
+  }
+  for (const auto& a : d.absorbers) {
+    const auto z = absorberZone(d, "absorber." + a);
+    notes.push_back("absorber." + a + fmt(": damps free fluid from x = %.6g m (sigma = 0) to x = %.6g m (sigma_max)",
+                                          z.first, z.second));
+  }
+  return notes;
+}
+
+std::string instrumentTable(const SceneDescription& d, const BuiltScene& b) {
+  std::string t;
+  for (const auto& w : d.wavemakers) {
+    const std::string pre = "wavemaker." + w;
+    const auto m = motionOf(d, pre);
+    t += "wavemaker " + w +
+         fmt(" %.9g %.9g\n", getOption<double>(d.vm, pre, "x") + getOption<double>(d.vm, pre, "width"), m.stroke);
+  }
+  for (const auto& a : d.absorbers) {
+    const auto z = absorberZone(d, "absorber." + a);
+    t += "absorber " + a + fmt(" %.9g %.9g\n", z.first, z.second);
+  }
+  for (const auto& g : b.gauges) t += "gauge " + g.name() + fmt(" %.9g %.9g\n", g.x(), g.datum());
+  for (const auto& p : b.probes)
+    t += "probe " + p.name() + fmt(" %.9g %.9g\n", p.position().x(), p.position().y());
+  return t;
 }
 
 }  // namespace mps2d::flume

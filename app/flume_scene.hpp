@@ -54,5 +54,18 @@ double maxWavemakerExcursion(const SceneDescription& d);
 /// (datum: given, or the level each reads at t = 0) and the probes.
 void addInstruments(const SceneDescription& d, BuiltScene& out);
 
+/// What the flume sections resolve to, one sentence each, for the user at the
+/// start of a run: each wavemaker's stroke, where its face travels and the
+/// room it needs behind it; each absorber's zone.
+std::vector<std::string> layoutNotes(const SceneDescription& d);
+
+/// The same as a table for programs (the HDF5 root attribute `instruments`),
+/// one line each, lengths in m:
+///   wavemaker NAME FACE_X STROKE   the face at rest, the stroke S (peak to peak)
+///   absorber NAME X_START X_END    sigma = 0 at X_START, sigma_max at X_END
+///   gauge NAME X DATUM             position, the level elevations are measured from
+///   probe NAME X Y
+std::string instrumentTable(const SceneDescription& d, const BuiltScene& b);
+
 }  // namespace flume
 }  // namespace mps2d

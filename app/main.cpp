@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/flume_scene.hpp"
 #include "app/output_folder.hpp"
 #include "app/run_command.hpp"
 #include "app/runner.hpp"
@@ -107,6 +108,8 @@ int runCommand(int argc, char** argv) {
     const auto d = mps2d::prepareRun(p);
     if (p.threads_given) omp_set_num_threads(a.threads);
     for (const auto& w : d.warnings) std::cerr << "mps2d: warning: " << w << "\n";
+    if (!a.quiet)
+      for (const auto& n : mps2d::flume::layoutNotes(d)) std::cerr << "mps2d: " << n << "\n";
     mps2d::OutputFolder folder(a.outdir, d.output.stem, !a.resume.empty(), a.overwrite,
                                mps2d::estimateParticles(d).total);
     mps2d::RunControl ctl;

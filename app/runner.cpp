@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <sstream>
 
+#include "app/flume_scene.hpp"
 #include "app/run_checkpoint.hpp"
 #include "output/output.hpp"
 #include "mps2d/version.hpp"
@@ -395,6 +396,10 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   const std::vector<SeriesColumn> layout = seriesLayout(d, built);
   RunWriter out = ctl.resume ? reopenOutput(outdir, d.output.stem, seriesColumns(layout), loop)
                              : RunWriter(outdir, d.output.stem, runMetadata(d, built, ctl, layout), seriesColumns(layout));
+  // Where the wave components and instruments are, for readers and plots
+  // (scripts/render_frames.py marks them); the resolved values, not the keys.
+  if (const std::string table = flume::instrumentTable(d, built); !ctl.resume && !table.empty())
+    out.setAttribute("instruments", table);
   sum.h5 = out.h5Path();
   sum.xdmf = out.xdmfPath();
   sum.csv = out.csvPath();

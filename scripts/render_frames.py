@@ -14,13 +14,22 @@ the whole run: the first snapshot's extent with a margin, the colour bar on
 the right. Make a film of the frames with e.g.
     ffmpeg -framerate 10 -i OUTDIR/STEM_%06d.png film.mp4
 
-Options:
+Gauges (vertical lines), probes (crosses), the absorber (a shaded band from
+where its damping starts to where it peaks) and the wavemaker's face at rest
+are marked from the run's `instruments` attribute (needs h5py); x and y axes
+in metres frame every picture.
+
+Options (--help lists them too):
     --size W H             frame size in pixels (default 1280 720)
     --every K              every K-th snapshot only (default 1: all)
+    --snapshot K           only snapshot K (repeatable; -1 is the last)
+    --time T               only the snapshot nearest to t = T s (repeatable)
     --pressure-range A B   colour scale [Pa] (default: 0 to the largest fluid
                            pressure of all rendered snapshots, read first)
     --radius R             particle radius [m] (default: half the particle
                            spacing, measured in the first snapshot)
+    --no-marks             no gauges, probes, absorber or paddle marks
+    --no-axes              no axes
 
 Exit status 0 when every frame is written, 2 on bad input (a missing file,
 bad options, no display and no Xvfb for an X-only ParaView), with a message.
@@ -47,15 +56,26 @@ def parse_args(argv):
     p = argparse.ArgumentParser(prog="render_frames.py", description="Renders an mps2d run's snapshots to PNG frames.")
     p.add_argument("xdmf", help="RUNDIR/STEM.xdmf")
     p.add_argument("outdir", help="folder for the PNG frames (created)")
-    p.add_argument("--size", nargs=2, type=int, default=[1280, 720], metavar=("W", "H"))
-    p.add_argument("--every", type=int, default=1, metavar="K")
-    p.add_argument("--pressure-range", nargs=2, type=float, metavar=("A", "B"))
-    p.add_argument("--radius", type=float, metavar="R")
+    p.add_argument("--size", nargs=2, type=int, default=[1280, 720], metavar=("W", "H"),
+                   help="frame size in pixels (default 1280 720)")
+    p.add_argument("--every", type=int, default=1, metavar="K", help="every K-th snapshot only (default 1: all)")
+    p.add_argument("--snapshot", type=int, action="append", metavar="K",
+                   help="only snapshot K (repeatable; negative counts from the end: -1 is the last)")
+    p.add_argument("--time", type=float, action="append", metavar="T",
+                   help="only the snapshot nearest to t = T s (repeatable)")
+    p.add_argument("--pressure-range", nargs=2, type=float, metavar=("A", "B"),
+                   help="colour scale [Pa] (default: 0 to the largest fluid pressure of the rendered snapshots)")
+    p.add_argument("--radius", type=float, metavar="R",
+                   help="particle radius [m] (default: half the particle spacing of the first snapshot)")
+    p.add_argument("--no-marks", action="store_true", help="do not mark gauges, probes, the absorber or the paddle")
+    p.add_argument("--no-axes", action="store_true", help="no x and y axes")
     a = p.parse_args(argv)
     if a.size[0] < 16 or a.size[1] < 16:
         fail("--size %d %d: both must be at least 16 pixels" % tuple(a.size))
     if a.every < 1:
         fail("--every %d: must be at least 1" % a.every)
+    if a.every != 1 and (a.snapshot or a.time):
+        fail("--every %d: give it or --snapshot/--time, not both" % a.every)
     if a.pressure_range and not a.pressure_range[0] < a.pressure_range[1]:
         fail("--pressure-range %g %g: the first must be below the second" % tuple(a.pressure_range))
     if a.radius is not None and not a.radius > 0:
@@ -131,6 +151,79 @@ def particle_spacing(data):
     return d[len(d) // 2]
 
 
+def pick_frames(a, times):
+    """Snapshot indices to render: --snapshot and --time picks, else every K-th."""
+    if not (a.snapshot or a.time):
+        return list(range(0, len(times), a.every))
+    picked = set()
+    for k in a.snapshot or []:
+        if not -len(times) <= k < len(times):
+            fail("--snapshot %d: the run has snapshots 0 to %d" % (k, len(times) - 1))
+        picked.add(k % len(times))
+    for t in a.time or []:
+        picked.add(min(range(len(times)), key=lambda k: abs(times[k] - t)))
+    return sorted(picked)
+
+
+def read_instruments(xdmf):
+    """The run's `instruments` table: [(kind, name, [numbers])]; [] when the
+    run has none or h5py is not importable (said on stderr)."""
+    try:
+        import h5py
+    except ImportError:
+        print("render_frames.py: no h5py here, so no gauges, probes or absorber are marked", file=sys.stderr)
+        return []
+    with h5py.File(os.path.splitext(xdmf)[0] + ".h5", "r") as f:
+        table = f.attrs.get("instruments", "")
+    if isinstance(table, bytes):
+        table = table.decode()
+    rows = []
+    for line in str(table).splitlines():
+        parts = line.split()
+        if len(parts) >= 3:
+            rows.append((parts[0], parts[1], [float(v) for v in parts[2:]]))
+    return rows
+
+
+def show_marks(simple, view, rows, bounds, radius):
+    """Gauges as vertical lines over the picture's height, probes as crosses,
+    the absorber as a translucent band, the paddle's face at rest as a line."""
+    y0, y1 = bounds[2], bounds[3]
+    colours = {"gauge": [0.0, 0.35, 0.9], "probe": [0.85, 0.0, 0.0], "wavemaker": [0.1, 0.1, 0.1]}
+
+    def line(p1, p2, colour, width=2.0):
+        d = simple.Show(simple.Line(Point1=p1 + [0.1], Point2=p2 + [0.1]), view)
+        d.ColorArrayName = ["POINTS", ""]
+        d.AmbientColor = d.DiffuseColor = colour
+        d.LineWidth = width
+
+    for kind, _name, v in rows:
+        if kind in ("gauge", "wavemaker"):
+            line([v[0], y0], [v[0], y1], colours[kind])
+        elif kind == "probe":
+            r = 3.0 * radius
+            line([v[0] - r, v[1]], [v[0] + r, v[1]], colours[kind])
+            line([v[0], v[1] - r], [v[0], v[1] + r], colours[kind])
+        elif kind == "absorber":
+            lo, hi = min(v[0], v[1]), max(v[0], v[1])
+            band = simple.Plane(Origin=[lo, y0, -0.1], Point1=[hi, y0, -0.1], Point2=[lo, y1, -0.1])
+            d = simple.Show(band, view)
+            d.ColorArrayName = ["POINTS", ""]
+            d.AmbientColor = d.DiffuseColor = [1.0, 0.85, 0.4]
+            d.Opacity = 0.35
+    names = {}
+    for kind, name, _v in rows:
+        names.setdefault(kind, []).append(name)
+    legend = "   ".join("%s%s: %s" % (kind, "s" if len(n) > 1 else "", " ".join(n))
+                        for kind, n in names.items())
+    if legend:
+        text = simple.Text(Text=legend + "\n(gauges blue, probes red, absorber shaded, paddle face black)")
+        td = simple.Show(text, view)
+        td.WindowLocation = "Lower Left Corner"
+        td.Color = [0.0, 0.0, 0.0]
+        td.FontSize = 13
+
+
 def main(argv):
     a = parse_args(argv)
     ensure_display(a.size)
@@ -143,7 +236,7 @@ def main(argv):
     times = list(reader.TimestepValues)
     if not times:
         fail("'%s' has no snapshots" % a.xdmf)
-    frames = list(range(0, len(times), a.every))
+    frames = pick_frames(a, times)
 
     def select(kinds):
         return simple.Threshold(Input=reader, Scalars=["POINTS", "kind"], LowerThreshold=min(kinds),
@@ -212,6 +305,16 @@ def main(argv):
         glut.IndexedColors = sum((list(BODY_COLOURS[i % len(BODY_COLOURS)])
                                   for i in range(groups[-1] - groups[0] + 1)), [])
         bd.SetScalarBarVisibility(view, False)
+
+    if not a.no_marks:
+        show_marks(simple, view, read_instruments(a.xdmf), bounds, radius)
+    if not a.no_axes:
+        grid = view.AxesGrid
+        grid.Visibility = 1
+        grid.XTitle, grid.YTitle = "x [m]", "y [m]"
+        grid.XTitleColor = grid.YTitleColor = grid.XLabelColor = grid.YLabelColor = [0.0, 0.0, 0.0]
+        grid.GridColor = [0.6, 0.6, 0.6]
+        grid.ShowGrid = 0
 
     label = simple.Text()
     ld = simple.Show(label, view)
