@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <regex>
 #include <sstream>
 #include <unordered_map>
 
@@ -300,6 +301,16 @@ void checkSceneText(const std::string& text, const std::string& name) {
 
 void checkGeometry(const SceneDescription& d, const OptionSource& src);
 
+/// The sizes that must be whole numbers of l0: the width and height of every
+/// tank, block, water block, wavemaker and body.
+std::vector<double> latticeSizes(const po::variables_map& vm) {
+  static const std::regex size_key(R"((tank|block|water|wavemaker|body)\.[^.]+\.(width|height))");
+  std::vector<double> sizes;
+  for (const auto& [key, value] : vm)
+    if (std::regex_match(key, size_key) && !value.empty()) sizes.push_back(value.as<double>());
+  return sizes;
+}
+
 /// The series column a section's name goes into, for messages.
 std::string columnExample(const std::string& kind, const std::string& inst) {
   if (kind == "gauge" || kind == "probe") return "the series column " + kind + "_" + inst;
@@ -464,6 +475,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   auto& s = d.sim;
   const auto& vm = d.vm;
   s.l0 = getInRange<double>(vm, src, "domain", "l0", 1e-5, 10.0);
+  src.lattice_hint = latticeHint(latticeSizes(vm), s.l0);
   s.gravity = Vec2(getOption<double>(vm, "domain", "gravity_x"), getOption<double>(vm, "domain", "gravity_y"));
   s.viscosity = getInRange<double>(vm, src, "fluid", "viscosity", 0.0, 1.0);
   getInRange<double>(vm, src, "fluid", "density", 1e-3, 1e6);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <limits>
+#include <numeric>
 #include <type_traits>
 #include <typeinfo>
 
@@ -36,6 +37,7 @@ double getWholeSpacings(const po::variables_map& vm, const OptionSource& src, co
   if (std::abs(k - std::round(k)) > 1e-6 * std::max(1.0, k)) {
     std::ostringstream why;
     why << "is not a whole number of particle spacings (domain.l0 = " << l0 << " m)";
+    if (!src.lattice_hint.empty()) why << "; " << src.lattice_hint;
     badValue(src, joinKey(prefix, key), v, why.str());
   }
   return v;
@@ -130,6 +132,25 @@ std::string conversionError(const po::options_description& desc, const std::stri
     }
   }
   return file + ": key '" + key + "' = '" + value + "': " + why;
+}
+
+std::string latticeHint(const std::vector<double>& sizes, double l0) {
+  long long g = 0;  // greatest common divisor of the sizes in micrometres
+  bool all_fit = true;
+  for (const double v : sizes) {
+    if (!(v > 0.0) || !std::isfinite(v) || v > 1e6) return {};
+    g = std::gcd(g, std::llround(v * 1e6));
+    const double k = v / l0;
+    all_fit = all_fit && std::abs(k - std::round(k)) <= 1e-6 * std::max(1.0, k);
+  }
+  if (all_fit || g == 0 || !(l0 > 0.0)) return {};
+  const double G = static_cast<double>(g) * 1e-6;
+  const double n = std::ceil(G / l0 - 1e-9);  // G / n <= l0 < G / (n - 1)
+  std::ostringstream s;
+  s << "every size of this scene is a whole number of " << G << " m, so l0 = " << G
+    << " m / n fits them all: the nearest to " << l0 << " m are " << G / n << " m";
+  if (n > 1.0) s << " and " << G / (n - 1.0) << " m";
+  return s.str();
 }
 
 }  // namespace mps2d

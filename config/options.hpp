@@ -61,6 +61,9 @@ struct OptionSource {
   /// Keys whose value came from the command line (--set), which take
   /// precedence over the file: their errors name "<command line>".
   std::vector<std::string> command_line_keys = {};
+  /// Said after an off-lattice size (getWholeSpacings): which spacings fit
+  /// every size of the scene (latticeHint).
+  std::string lattice_hint = {};
   const std::string& fileOf(const std::string& key) const {
     static const std::string cli = "<command line>";
     for (const auto& k : command_line_keys)
@@ -96,6 +99,13 @@ T getInRange(const po::variables_map& vm, const OptionSource& src, const std::st
 /// spacing l0 and a whole number of them (geometry is laid on the l0 lattice).
 double getWholeSpacings(const po::variables_map& vm, const OptionSource& src, const std::string& prefix,
                         const std::string& key, double l0);
+
+/// How to change a scene's resolution: the sizes `sizes` (the values of the
+/// keys that must be whole numbers of l0) are all whole numbers of their
+/// greatest common divisor G (to 1e-6 m), so l0 = G / n fits every one; the
+/// sentence names G and the two such spacings nearest to `l0`. Empty when
+/// `l0` already fits every size or there are none.
+std::string latticeHint(const std::vector<double>& sizes, double l0);
 
 /// Every floating-point value in `vm` (every declared double key, defaults
 /// included) must be finite: a nan or inf anywhere is bad input at read time,

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -194,6 +195,29 @@ TEST(SceneParse, WidthNotMultipleOfL0) {
   ASSERT_FALSE(m.empty());
   EXPECT_TRUE(has(m, "water.body.height")) << m;
   EXPECT_TRUE(has(m, "0.1234")) << m;
+}
+
+// Coarsening or refining a scene with --set domain.l0=...: the off-lattice
+// message names spacings that fit every size, and each one it names does
+// (the scene then parses), so the advice is checked, not only its wording.
+TEST(SceneParse, OffLatticeSpacingNamesSpacingsThatFitTheScene) {
+  const std::string text =
+      "[time]\nend_time = 0.1\n[tank.main]\nwidth = 0.7\nheight = 0.4\n"
+      "[water.body]\nx = 0\ny = 0\nwidth = 0.7\nheight = 0.3\n";
+  const auto m = inputErrorOf(text, {"domain.l0=0.03"});
+  ASSERT_TRUE(has(m, "not a whole number of particle spacings")) << m;
+  // 0.7, 0.4 and 0.3 m are whole numbers of 0.1 m: 0.1 / 4 and 0.1 / 3 m
+  // are the spacings of that form on either side of 0.03 m.
+  EXPECT_TRUE(has(m, "whole number of 0.1 m")) << m;
+  std::smatch g;
+  ASSERT_TRUE(std::regex_search(m, g, std::regex(R"(nearest to 0.03 m are ([0-9.e+-]+) m and ([0-9.e+-]+) m)"))) << m;
+  const double below = std::stod(g[1]), above = std::stod(g[2]);
+  EXPECT_NEAR(below, 0.025, 1e-9);
+  EXPECT_NEAR(above, 0.1 / 3.0, 1e-6);
+  for (const std::string& l0 : {g[1].str(), g[2].str()})
+    EXPECT_EQ(inputErrorOf(text, {"domain.l0=" + l0}), "") << "l0 = " << l0;
+  // A spacing that fits every size gets no advice.
+  EXPECT_EQ(latticeHint({0.7, 0.4, 0.3}, 0.05), "");
 }
 
 TEST(SceneParse, OverridesTakePrecedenceOverTheFile) {
