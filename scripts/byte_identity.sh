@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A refactor must change no number. This builds the mps2d program of two
-# commits side by side, runs every shipped scene (data/*.ini and
-# data/bodies_test/*.ini) briefly with each, and compares the run folders with
+# commits side by side, runs every shipped scene (data/*.ini; data/bodies_test/ holds
+# fragments that tests complete) briefly with each, and compares the run folders with
 # scripts/compare_runs.py (series CSV and XDMF byte for byte; every HDF5
 # dataset and result attribute).
 #
@@ -36,7 +36,7 @@ build old "$old"
 build new "$new"
 
 status=0
-for scene in "$repo"/data/*.ini "$repo"/data/bodies_test/*.ini; do
+for scene in "$repo"/data/*.ini; do
   name=$(basename "$scene" .ini)
   for label in old new; do
     rm -rf "$work/run-$label-$name"

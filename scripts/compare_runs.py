@@ -22,6 +22,8 @@ VOLATILE = {"command_line", "wall_seconds", "write_seconds", "version"}
 def same_value(a, b):
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         a, b = np.asarray(a), np.asarray(b)
+        if a.dtype == object or b.dtype == object:  # strings: compare the values, not the pointers
+            return a.shape == b.shape and a.tolist() == b.tolist()
         return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
     return a == b
 
