@@ -252,50 +252,32 @@ void EquationOfMotionBody::appendSeries(std::vector<double>& row) const {
                     constraints_.hinged() ? std::optional<Vec2>(reaction_) : std::nullopt);
 }
 
-// State: the rigid body's (state, state0, filters), the last hydrodynamic
-// load and hinge reaction, and the integrator's counters (the only thing an integrator carries
-// between advance calls, see OdeIntegrator::restoreStats). y_ is scratch,
-// loaded from state0 at every advance.
-namespace {
-constexpr std::size_t kStatsSize = 5;
-}
-
-void EquationOfMotionBody::saveState(std::vector<double>& out) const {
+// y_ is scratch, loaded from state0 at every advance; a_lag_ is set from
+// a_last_ at every advance.
+void EquationOfMotionBody::saveState(NamedState& out) const {
   body_.saveState(out);
-  out.insert(out.end(), {hydro_.force.x(), hydro_.force.y(), hydro_.moment, reaction_.x(), reaction_.y()});
-  const auto& st = integrator_->stats();
-  // Counters as doubles: exact below 2^53.
-  out.insert(out.end(), {double(st.steps), double(st.rhs_evals), double(st.error_test_failures),
-                         double(st.nonlinear_iterations), double(st.jacobian_evals)});
-  integrator_->saveCarriedState(out);  // e.g. CVODE's reused step size
-  if (ma_.any()) out.insert(out.end(), {a_last_[0], a_last_[1], a_last_[2]});  // a^n, with an added mass only
-  if (force_tau_ > 0.0) out.push_back(have_load_ ? 1.0 : 0.0);  // hydro_ above is the filter's state
+  out.put("hydro_force", hydro_.force);
+  out.put("hydro_moment", {hydro_.moment});
+  out.put("hinge_reaction", reaction_);
+  integrator_->saveState(out);
+  if (ma_.any()) out.put("added_mass_accel", {a_last_[0], a_last_[1], a_last_[2]});
+  if (force_tau_ > 0.0) out.put("force_filter_started", {have_load_ ? 1.0 : 0.0});
 }
 
-void EquationOfMotionBody::restoreState(const std::vector<double>& in) {
-  const std::size_t n =
-      RigidBody::kStateSize + 5 + kStatsSize + integrator_->carriedStateSize() + (ma_.any() ? 3 : 0) +
-      (force_tau_ > 0.0 ? 1 : 0);
-  if (in.size() != n)
-    throw std::runtime_error("body '" + name_ + "' (equation_of_motion): checkpoint state has " +
-                             std::to_string(in.size()) + " values, expected " + std::to_string(n));
-  std::size_t at = 0;
-  body_.restoreState(in, at);
-  hydro_.force = Vec2(in[at], in[at + 1]);
-  hydro_.moment = in[at + 2];
-  reaction_ = Vec2(in[at + 3], in[at + 4]);
-  at += 5;
-  integrators::IntegratorStats st;
-  st.steps = static_cast<long>(in[at]);
-  st.rhs_evals = static_cast<long>(in[at + 1]);
-  st.error_test_failures = static_cast<long>(in[at + 2]);
-  st.nonlinear_iterations = static_cast<long>(in[at + 3]);
-  st.jacobian_evals = static_cast<long>(in[at + 4]);
-  integrator_->restoreStats(st);
-  integrator_->restoreCarriedState(in.data() + at + kStatsSize);
-  const std::size_t filter_at = n - (force_tau_ > 0.0 ? 1 : 0);
-  if (ma_.any()) a_last_ << in[filter_at - 3], in[filter_at - 2], in[filter_at - 1];
-  if (force_tau_ > 0.0) have_load_ = in[filter_at] != 0.0;
+void EquationOfMotionBody::restoreState(const NamedState& in) {
+  NamedState layout;
+  saveState(layout);
+  in.requireLayoutOf(layout, "body '" + name_ + "' (equation_of_motion)");
+  body_.restoreState(in);
+  hydro_.force = in.vec2("hydro_force");
+  hydro_.moment = in.scalar("hydro_moment");
+  reaction_ = in.vec2("hinge_reaction");
+  integrator_->restoreState(in);
+  if (ma_.any()) {
+    const auto& a = in.get("added_mass_accel", 3);
+    a_last_ << a[0], a[1], a[2];
+  }
+  if (force_tau_ > 0.0) have_load_ = in.scalar("force_filter_started") != 0.0;
 }
 
 std::string EquationOfMotionBody::integratorSummary() const {

@@ -105,8 +105,14 @@ class EquationOfMotionBody final : public FloatingBody {
   std::vector<std::string> seriesUnits() const override;
   void appendSeries(std::vector<double>& row) const override;
   std::vector<Quantity> properties() const override { return rigidProperties(body_, &restraints_); }
-  void saveState(std::vector<double>& out) const override;
-  void restoreState(const std::vector<double>& in) override;
+  /// The rigid body's fields (RigidBody::saveState), the last step's
+  /// "hydro_force" [N/m] (2), "hydro_moment" [N m/m] (with a force filter:
+  /// the filter's state) and "hinge_reaction" [N/m] (2), the integrator's
+  /// "integrator.*" (OdeIntegrator::saveState), with an added mass
+  /// "added_mass_accel" (a^n: x, y [m/s^2], theta [rad/s^2]), and with a
+  /// force filter "force_filter_started" (1: it has its first load, else 0).
+  void saveState(NamedState& out) const override;
+  void restoreState(const NamedState& in) override;
 
   /// Eqs 16-17 from the pressures now on the body's surface particles.
   Load hullLoad(const Particles& p, const Vec2& gravity) const;

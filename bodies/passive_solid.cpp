@@ -100,26 +100,24 @@ void PassiveSolidBody::appendSeries(std::vector<double>& row) const {
   row.push_back(projection_loss_);
 }
 
-// State: the rigid body's (state, state0, filters), the last hydrodynamic
-// load, hinge reaction and projection loss (the series reports them). Constraints and restraints hold only what
-// the scene gives.
-void PassiveSolidBody::saveState(std::vector<double>& out) const {
+// Constraints and restraints hold only what the scene gives: no state.
+void PassiveSolidBody::saveState(NamedState& out) const {
   body_.saveState(out);
-  out.insert(out.end(),
-             {hydro_.force.x(), hydro_.force.y(), hydro_.moment, reaction_.x(), reaction_.y(), projection_loss_});
+  out.put("hydro_force", hydro_.force);
+  out.put("hydro_moment", {hydro_.moment});
+  out.put("hinge_reaction", reaction_);
+  out.put("projection_loss", {projection_loss_});
 }
 
-void PassiveSolidBody::restoreState(const std::vector<double>& in) {
-  if (in.size() != RigidBody::kStateSize + 6)
-    throw std::runtime_error("body '" + name_ + "' (passive_solid): checkpoint state has " +
-                             std::to_string(in.size()) + " values, expected " +
-                             std::to_string(RigidBody::kStateSize + 6));
-  std::size_t at = 0;
-  body_.restoreState(in, at);
-  hydro_.force = Vec2(in[at], in[at + 1]);
-  hydro_.moment = in[at + 2];
-  reaction_ = Vec2(in[at + 3], in[at + 4]);
-  projection_loss_ = in[at + 5];
+void PassiveSolidBody::restoreState(const NamedState& in) {
+  NamedState layout;
+  saveState(layout);
+  in.requireLayoutOf(layout, "body '" + name_ + "' (passive_solid)");
+  body_.restoreState(in);
+  hydro_.force = in.vec2("hydro_force");
+  hydro_.moment = in.scalar("hydro_moment");
+  reaction_ = in.vec2("hinge_reaction");
+  projection_loss_ = in.scalar("projection_loss");
 }
 
 }  // namespace mps2d::bodies

@@ -54,8 +54,11 @@ class PassiveSolidBody final : public FloatingBody {
   std::vector<std::string> seriesUnits() const override;
   void appendSeries(std::vector<double>& row) const override;
   std::vector<Quantity> properties() const override { return rigidProperties(body_, &restraints_); }
-  void saveState(std::vector<double>& out) const override;
-  void restoreState(const std::vector<double>& in) override;
+  /// The rigid body's fields (RigidBody::saveState) and the last step's
+  /// "hydro_force" [N/m] (2), "hydro_moment" [N m/m], "hinge_reaction" [N/m]
+  /// (2) and "projection_loss" [W/m]: the series reports them.
+  void saveState(NamedState& out) const override;
+  void restoreState(const NamedState& in) override;
 
   const RigidBody& body() const { return body_; }
   const MotionConstraints& constraints() const { return constraints_; }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <stdexcept>
+#include <string>
 
 #include "bodies/rigid_math.hpp"
 
@@ -93,33 +94,39 @@ double RigidBody::phaseLagDegrees(double tau, double period, double dt) {
 }
 
 namespace {
-void put(std::vector<double>& out, const RigidState& s) {
-  out.insert(out.end(), {s.centre.x(), s.centre.y(), s.angle, s.velocity.x(), s.velocity.y(), s.angular_velocity});
+void put(NamedState& out, const std::string& prefix, const RigidState& s) {
+  out.put(prefix + "position", s.centre);
+  out.put(prefix + "angle", {s.angle});
+  out.put(prefix + "velocity", s.velocity);
+  out.put(prefix + "omega", {s.angular_velocity});
 }
-RigidState take(const std::vector<double>& in, std::size_t& at) {
+RigidState take(const NamedState& in, const std::string& prefix) {
   RigidState s;
-  s.centre = Vec2(in[at], in[at + 1]);
-  s.angle = in[at + 2];
-  s.velocity = Vec2(in[at + 3], in[at + 4]);
-  s.angular_velocity = in[at + 5];
-  at += 6;
+  s.centre = in.vec2(prefix + "position");
+  s.angle = in.scalar(prefix + "angle");
+  s.velocity = in.vec2(prefix + "velocity");
+  s.angular_velocity = in.scalar(prefix + "omega");
   return s;
 }
 }  // namespace
 
-void RigidBody::saveState(std::vector<double>& out) const {
-  put(out, state_);
-  put(out, state0_);
-  out.insert(out.end(), {accel_filtered_.x(), accel_filtered_.y(), alpha_filtered_});
+void RigidBody::saveState(NamedState& out) const {
+  put(out, "", state_);
+  put(out, "step_start.", state0_);
+  out.put("filtered_accel", accel_filtered_);
+  out.put("filtered_alpha", {alpha_filtered_});
 }
 
-void RigidBody::restoreState(const std::vector<double>& in, std::size_t& at) {
-  if (in.size() < at + kStateSize) throw std::runtime_error("RigidBody::restoreState: state too short");
-  state_ = take(in, at);
-  state0_ = take(in, at);
-  accel_filtered_ = Vec2(in[at], in[at + 1]);
-  alpha_filtered_ = in[at + 2];
-  at += 3;
+void RigidBody::restoreState(const NamedState& in) {
+  // Read everything before assigning anything: a field that is not there
+  // leaves the body as it was.
+  const RigidState s = take(in, ""), s0 = take(in, "step_start.");
+  const Vec2 a = in.vec2("filtered_accel");
+  const double alpha = in.scalar("filtered_alpha");
+  state_ = s;
+  state0_ = s0;
+  accel_filtered_ = a;
+  alpha_filtered_ = alpha;
 }
 
 }  // namespace mps2d::bodies

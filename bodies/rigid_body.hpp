@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/floating_body.hpp"
+#include "core/named_state.hpp"
 #include "core/particles.hpp"
 
 namespace mps2d::bodies {
@@ -96,13 +97,15 @@ class RigidBody {
   /// y += f (x - y), f = dt/(tau + dt).
   static double phaseLagDegrees(double tau, double period, double dt);
 
-  /// Checkpoints: appends state, state0 and the low-pass-filtered
-  /// acceleration (kStateSize doubles); restoreState reads them back from
-  /// in[at ..] and advances `at`. Geometry and particle indices come from the
-  /// scene and are not part of the state.
-  static constexpr std::size_t kStateSize = 15;
-  void saveState(std::vector<double>& out) const;
-  void restoreState(const std::vector<double>& in, std::size_t& at);
+  /// Checkpoints: writes the fields "position" [m] (2), "angle" [rad],
+  /// "velocity" [m/s] (2), "omega" [rad/s], the same four of state0 as
+  /// "step_start.position" ... "step_start.omega", and the low-pass-filtered
+  /// acceleration of place(), "filtered_accel" [m/s^2] (2) and
+  /// "filtered_alpha" [rad/s^2]. Geometry and particle indices come from the
+  /// scene and are not part of the state. restoreState reads them back;
+  /// throws std::runtime_error naming a missing or mis-sized field.
+  void saveState(NamedState& out) const;
+  void restoreState(const NamedState& in);
 
  private:
   RectangleSpec spec_;

@@ -164,7 +164,8 @@ Checkpoint Checkpoint::read(const fs::path& path) {
   if (u32(12) != kByteOrderMark) c.fail("written on a machine of another byte order");
   if (u32(8) != kFormatVersion)
     c.fail("format version " + std::to_string(u32(8)) + ", this program reads version " +
-           std::to_string(kFormatVersion));
+           std::to_string(kFormatVersion) +
+           " only (resume with the build that wrote it, or start the run again; docs/running.md)");
   const std::uint64_t P = u64(16);
   if (P != file.size() - kHeaderBytes - 8)
     c.fail("truncated or padded: header says " + std::to_string(P) + " payload bytes, the file has " +

@@ -17,7 +17,7 @@
 //   24 + P  8     FNV-1a 64 of the payload, uint64
 //
 // Keys are unique; their meaning belongs to whoever writes them
-// (Simulation::saveState, the run loop). A missing, truncated or corrupted
+// (Simulation::saveState, the run loop; a body's fields, core/named_state.hpp). A missing, truncated or corrupted
 // file, a wrong magic, format version or checksum, a missing key or a record
 // of the wrong type or size throws CheckpointError naming the file and what
 // is wrong.
@@ -45,7 +45,9 @@ class CheckpointError : public std::runtime_error {
 
 class Checkpoint {
  public:
-  static constexpr std::uint32_t kFormatVersion = 1;
+  /// 2: bodies' states as named fields (body.NAME.fields, body.NAME.state.FIELD);
+  /// version 1 stored each as one unlabelled vector and is refused.
+  static constexpr std::uint32_t kFormatVersion = 2;
 
   enum class Tag : std::uint8_t { F64 = 1, I64 = 2, I32 = 3, U32 = 4, I8 = 5, U8 = 6, U64 = 7, Str = 8 };
 

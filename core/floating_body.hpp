@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "kernel.hpp"
+#include "named_state.hpp"
 #include "neighbors.hpp"
 #include "particles.hpp"
 #include "quantity.hpp"
@@ -58,14 +59,16 @@ class FloatingBody {
   /// /bodies/NAME), each with its unit. The default declares none.
   virtual std::vector<Quantity> properties() const { return {}; }
 
-  /// Checkpoints (core/checkpoint.hpp): appends everything the model carries
+  /// Checkpoints (core/checkpoint.hpp): writes everything the model carries
   /// from one step to the next (state, state0, filters, last load, the
-  /// integrator's counters), as exact doubles, so that restoreState on a
-  /// body freshly built from the same scene continues bit for bit.
-  virtual void saveState(std::vector<double>& out) const = 0;
-  /// Restores what saveState wrote. Throws std::runtime_error if `in` is not
-  /// the size this model writes.
-  virtual void restoreState(const std::vector<double>& in) = 0;
+  /// integrator's counters) as named fields of exact doubles, so that
+  /// restoreState on a body freshly built from the same scene continues bit
+  /// for bit, and a reader of the checkpoint sees what each number is.
+  virtual void saveState(NamedState& out) const = 0;
+  /// Restores what saveState wrote. Throws std::runtime_error, naming the
+  /// body and the field, if `in` does not hold exactly the fields this body
+  /// writes (NamedState::requireLayoutOf), and then changes nothing.
+  virtual void restoreState(const NamedState& in) = 0;
 };
 
 /// A group of wall and dummy particles whose motion is prescribed in time

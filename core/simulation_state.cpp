@@ -23,6 +23,33 @@ std::vector<E> enumsFrom(const std::vector<std::int8_t>& v) {
   for (std::size_t i = 0; i < v.size(); ++i) out[i] = static_cast<E>(v[i]);
   return out;
 }
+
+// A body's state: its field names in order, one a line, under KEY.fields
+// (so a reader of the file sees what there is), and each field's doubles
+// under KEY.state.NAME.
+void putNamedState(Checkpoint& c, const std::string& key, const NamedState& st) {
+  std::string names;
+  for (const auto& [name, values] : st.fields()) {
+    names += name + "\n";
+    c.put(key + ".state." + name, values);
+  }
+  c.putString(key + ".fields", names);
+}
+
+NamedState getNamedState(const Checkpoint& c, const std::string& key) {
+  NamedState st;
+  const std::string names = c.getString(key + ".fields");
+  std::size_t at = 0;
+  while (at < names.size()) {
+    const std::size_t end = names.find('\n', at);
+    if (end == std::string::npos) c.fail("record '" + key + ".fields' does not end in a newline");
+    const std::string name = names.substr(at, end - at);
+    if (name.empty() || st.has(name)) c.fail("record '" + key + ".fields' lists an empty or repeated name");
+    st.put(name, c.get<double>(key + ".state." + name));
+    at = end + 1;
+  }
+  return st;
+}
 }  // namespace
 
 void Simulation::saveState(Checkpoint& c) const {
@@ -51,9 +78,9 @@ void Simulation::saveState(Checkpoint& c) const {
   for (const auto& b : bodies_) {
     const std::string k = "body." + b->name();
     c.putString(k + ".model", b->model());
-    std::vector<double> st;
+    NamedState st;
     b->saveState(st);
-    c.put(k + ".state", st);
+    putNamedState(c, k, st);
   }
   c.putScalar<std::uint64_t>("sim.bodies", bodies_.size());
   ppe_.saveState(c);
@@ -113,8 +140,19 @@ void Simulation::restoreState(const Checkpoint& c) {
   for (auto j : nb.index)
     if (j >= N) c.fail("the neighbour list refers to particle " + std::to_string(j));
 
-  std::vector<std::vector<double>> states;
-  for (const auto& b : bodies_) states.push_back(c.get<double>("body." + b->name() + ".state"));
+  // Each body's fields checked against those it writes now (so no body is
+  // restored when a later one does not fit).
+  std::vector<NamedState> states;
+  for (const auto& b : bodies_) {
+    states.push_back(getNamedState(c, "body." + b->name()));
+    NamedState layout;
+    b->saveState(layout);
+    try {
+      states.back().requireLayoutOf(layout, "body '" + b->name() + "' (" + b->model() + ")");
+    } catch (const std::runtime_error& e) {
+      c.fail(e.what());
+    }
+  }
 
   ppe_.restoreState(c);  // rebuilds cg_amg's kept hierarchy; throws on a bad record
   // Everything read and checked: commit.

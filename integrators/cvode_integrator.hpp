@@ -55,9 +55,8 @@ class CvodeIntegrator final : public OdeIntegrator {
   void advance(const Rhs& f, double t0, double t1, Eigen::VectorXd& y) override;
   const IntegratorStats& stats() const override { return stats_; }
   void restoreStats(const IntegratorStats& s) override { stats_ = s; }
-  std::size_t carriedStateSize() const override { return 1; }
-  void saveCarriedState(std::vector<double>& out) const override { out.push_back(next_step_); }
-  void restoreCarriedState(const double* in) override { next_step_ = in[0]; }
+  void saveCarriedState(NamedState& out) const override { out.put("integrator.next_step", {next_step_}); }
+  void restoreCarriedState(const NamedState& in) override { next_step_ = in.scalar("integrator.next_step"); }
   /// The step size the last advance ended with (0 before the first).
   double nextStep() const { return next_step_; }
 

@@ -46,9 +46,10 @@ class SubSteppingIntegrator : public OdeIntegrator {
   void restoreStats(const IntegratorStats& s) final { stats_ = s; }
   /// The last advance's sub-step count: the stiffness check starts from it,
   /// so a resumed run must too.
-  std::size_t carriedStateSize() const final { return 1; }
-  void saveCarriedState(std::vector<double>& out) const final { out.push_back(double(last_substeps_)); }
-  void restoreCarriedState(const double* in) final { last_substeps_ = static_cast<long>(in[0]); }
+  void saveCarriedState(NamedState& out) const final { out.put("integrator.last_substeps", {double(last_substeps_)}); }
+  void restoreCarriedState(const NamedState& in) final {
+    last_substeps_ = static_cast<long>(in.scalar("integrator.last_substeps"));
+  }
   double maxSubstep() const { return max_substep_; }
   StiffnessCheck stiffnessCheck() const { return check_; }
   /// Sub-steps of the last advance call (more than ceil(span / max_substep)

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/named_state.hpp"
+
 namespace mps2d::integrators {
 
 /// Right-hand side of y' = f(t, y). `ydot` arrives already sized like `y`
@@ -54,18 +56,27 @@ class OdeIntegrator {
   /// Sets the work counters (resuming a checkpointed run).
   virtual void restoreStats(const IntegratorStats& s) = 0;
 
+  /// Checkpoints: the counters as fields "integrator.steps",
+  /// "integrator.rhs_evals", "integrator.error_test_failures",
+  /// "integrator.nonlinear_iterations" and "integrator.jacobian_evals"
+  /// (counts as doubles: exact below 2^53), then saveCarriedState's fields.
+  void saveState(NamedState& out) const;
+  /// Restores what saveState wrote; throws std::runtime_error naming a
+  /// missing or mis-sized field.
+  void restoreState(const NamedState& in);
+
   /// State carried from one advance call to the next besides the counters,
   /// for checkpoints: a resumed run must continue bit for bit. The explicit
   /// schemes' scratch vectors are overwritten by every sub-step, but their
-  /// stiffness check starts from the last sub-step count: that one value. CVODE is re-initialised at every call
+  /// stiffness check starts from the last sub-step count: that one value,
+  /// "integrator.last_substeps". CVODE is re-initialised at every call
   /// (CVodeReInit: order 1, history and counters cleared) but may start from
   /// the step size the previous call ended with (CvodeSettings::reuse_step):
-  /// that one value. The size is fixed per scheme, whatever the settings.
-  virtual std::size_t carriedStateSize() const { return 0; }
-  /// Appends carriedStateSize() values.
-  virtual void saveCarriedState(std::vector<double>& /*out*/) const {}
-  /// Reads carriedStateSize() values from `in`.
-  virtual void restoreCarriedState(const double* /*in*/) {}
+  /// that one value, "integrator.next_step" [s]. The fields are fixed per
+  /// scheme, whatever the settings.
+  virtual void saveCarriedState(NamedState& /*out*/) const {}
+  /// Reads what saveCarriedState wrote.
+  virtual void restoreCarriedState(const NamedState& /*in*/) {}
 };
 
 }  // namespace mps2d::integrators

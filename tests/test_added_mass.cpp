@@ -242,18 +242,25 @@ TEST(AddedMassToy, CheckpointCarriesTheLastAcceleration) {
   a.body->setAddedMass({0.0, kMa, 0.0});
   b.body->setAddedMass({0.0, kMa, 0.0});
   runToy(a, kMa, kX0, kW, kDt, 0.05, false);
-  std::vector<double> st;
+  mps2d::NamedState st;
   a.body->saveState(st);
   b.body->restoreState(st);
   EXPECT_EQ(b.body->lastAcceleration(), a.body->lastAcceleration());
   EXPECT_NE(a.body->lastAcceleration().norm(), 0.0);
-  // Without the correction the state has its old size (old checkpoints
-  // still load): three values fewer.
+  // Without the correction the state has no a^n field, and a state that has
+  // one is refused by name.
   Toy c = makeToy(kM, kK, kX0, "rk4");
-  std::vector<double> plain;
+  mps2d::NamedState plain;
   c.body->saveState(plain);
-  EXPECT_EQ(plain.size() + 3, st.size());
-  EXPECT_THROW(c.body->restoreState(st), std::runtime_error);
+  EXPECT_FALSE(plain.has("added_mass_accel"));
+  EXPECT_EQ(plain.fields().size() + 1, st.fields().size());
+  try {
+    c.body->restoreState(st);
+    ADD_FAILURE() << "a state with an added-mass field restored into a body without one";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("field 'added_mass_accel' (3 values) is not carried"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(AddedMass, EstimateOfARectangle) {

@@ -649,7 +649,7 @@ TEST(EquationOfMotion, ForceFilterIsAFirstOrderLowPass) {
   hydrostatic(raw->p, 0.32);
   const double F2 = eom.hullLoad(b->p, g).force.y();
   ASSERT_GT(F2, 1.2 * F1);
-  std::vector<double> saved;
+  mps2d::NamedState saved;
   for (int n = 1; n <= 30; ++n) {
     stepBody(*b, g, n * dt, dt);
     stepBody(*raw, g, n * dt, dt);

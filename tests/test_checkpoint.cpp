@@ -48,6 +48,7 @@
 #include "app/runner.hpp"
 #include "app/scene.hpp"
 #include "core/checkpoint.hpp"
+#include "core/named_state.hpp"
 #include "config/options.hpp"
 
 // The passive_solid_amg_reuse case runs cg_amg, which starts MPI: LeakSanitizer
@@ -340,10 +341,64 @@ TEST_F(Refusal, NotACheckpoint) {
   EXPECT_NE(e.find("not an mps2d checkpoint"), std::string::npos) << e;
 }
 
+// A body's fields must be those the scene's body writes (core/named_state.hpp):
+// one of another size, or one missing from the list, is refused by name.
+TEST_F(Refusal, BodyFieldOfAnotherSize) {
+  Checkpoint c = Checkpoint::read(ck_);
+  c.put("body.barge.state.omega", std::vector<double>{0.0, 0.0});
+  c.write(ck_);
+  const std::string e = resumeError();
+  EXPECT_NE(e.find("body 'barge'"), std::string::npos) << e;
+  EXPECT_NE(e.find("field 'omega' holds 2 values, the scene's model carries 1"), std::string::npos) << e;
+}
+
+TEST_F(Refusal, BodyFieldMissing) {
+  const std::string names = Checkpoint::read(ck_).getString("body.barge.fields");
+  const std::string without = "filtered_alpha\n";
+  const auto at = names.find(without);
+  ASSERT_NE(at, std::string::npos) << names;
+  rewrite("body.barge.fields", names.substr(0, at) + names.substr(at + without.size()));
+  const std::string e = resumeError();
+  EXPECT_NE(e.find("field 'filtered_alpha' (1 value) is missing"), std::string::npos) << e;
+}
+
+// A file of the format before bodies' fields were named is refused, saying so.
+TEST_F(Refusal, OldFormatVersion) {
+  std::string bytes = readBytes(ck_);
+  const std::uint32_t v1 = 1;
+  std::memcpy(&bytes[8], &v1, 4);  // the header's format version (core/checkpoint.hpp)
+  std::ofstream(ck_, std::ios::binary) << bytes;
+  const std::string e = resumeError();
+  EXPECT_NE(e.find("format version 1, this program reads version 2 only"), std::string::npos) << e;
+}
+
 TEST_F(Refusal, MissingOutputFile) {
   fs::remove(dir_ / "tank_series.csv");
   const std::string e = resumeError();
   EXPECT_NE(e.find("tank_series.csv': no such file"), std::string::npos) << e;
+}
+
+TEST(NamedState, FieldsByName) {
+  NamedState s;
+  s.put("position", Vec2(1.5, -2.0));
+  s.put("angle", {0.25});
+  EXPECT_EQ(s.vec2("position"), Vec2(1.5, -2.0));
+  EXPECT_EQ(s.scalar("angle"), 0.25);
+  EXPECT_THROW(s.put("angle", {1.0}), std::logic_error);
+  EXPECT_THROW(s.put("a\nb", {1.0}), std::logic_error);
+  EXPECT_THROW(s.scalar("position"), std::runtime_error);  // two values
+  EXPECT_THROW(s.scalar("omega"), std::runtime_error);
+  NamedState other;  // the same fields in another order fit
+  other.put("angle", {9.0});
+  other.put("position", {0.0, 0.0});
+  EXPECT_NO_THROW(other.requireLayoutOf(s, "x"));
+  other.put("omega", {0.0});
+  try {
+    s.requireLayoutOf(other, "body 'b' (m)");
+    ADD_FAILURE() << "a missing field was not refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "body 'b' (m): field 'omega' (1 value) is missing");
+  }
 }
 
 TEST(CheckpointFile, RoundTripIsExact) {

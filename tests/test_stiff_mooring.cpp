@@ -273,13 +273,11 @@ TEST(CvodeStepReuse, CarriedStateRestoresBitForBit) {
     auto force = [](int n) { return 150.0 + 30.0 * std::sin(2.0 * kPi * n * kDt); };
     VectorXd y = state(150.0 / kStiff, 0.0);
     for (int n = 0; n < 20; ++n) a.advance(mooring(kStiff, c, force(n)), n * kDt, (n + 1) * kDt, y);
-    ASSERT_EQ(a.carriedStateSize(), 1u);
-    std::vector<double> saved;
-    a.saveCarriedState(saved);
-    ASSERT_EQ(saved.size(), 1u);
-    EXPECT_GT(saved[0], 0.0);
-    b.restoreCarriedState(saved.data());
-    b.restoreStats(a.stats());
+    mps2d::NamedState saved;
+    a.saveState(saved);
+    ASSERT_EQ(saved.fields().size(), 6u);  // five counters and the step size
+    EXPECT_GT(saved.scalar("integrator.next_step"), 0.0);
+    b.restoreState(saved);
     VectorXd ya = y, yb = y, yf = y;
     for (int n = 20; n < 40; ++n) {
       const auto f = mooring(kStiff, c, force(n));

@@ -73,18 +73,18 @@ class HeldBody final : public mps2d::FloatingBody {
   void appendSeries(std::vector<double>& row) const override {
     mb::appendRigidSeries(row, body_.state(), hydro_, mb::Restraints{}, std::nullopt);
   }
-  void saveState(std::vector<double>& out) const override {
+  void saveState(mps2d::NamedState& out) const override {
     body_.saveState(out);
-    out.insert(out.end(), {hydro_.force.x(), hydro_.force.y(), hydro_.moment});
+    out.put("hydro_force", hydro_.force);
+    out.put("hydro_moment", {hydro_.moment});
   }
-  void restoreState(const std::vector<double>& in) override {
-    if (in.size() != mb::RigidBody::kStateSize + 3)
-      throw std::runtime_error("body '" + name_ + "' (held): checkpoint state has " + std::to_string(in.size()) +
-                               " values");
-    std::size_t at = 0;
-    body_.restoreState(in, at);
-    hydro_.force = Vec2(in[at], in[at + 1]);
-    hydro_.moment = in[at + 2];
+  void restoreState(const mps2d::NamedState& in) override {
+    mps2d::NamedState layout;
+    saveState(layout);
+    in.requireLayoutOf(layout, "body '" + name_ + "' (held)");
+    body_.restoreState(in);
+    hydro_.force = in.vec2("hydro_force");
+    hydro_.moment = in.scalar("hydro_moment");
   }
 
   const mb::RigidBody& body() const { return body_; }
