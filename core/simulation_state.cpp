@@ -1,6 +1,8 @@
 // Simulation::saveState / restoreState: the checkpoint of the fluid core and
 // its bodies (see core/simulation.hpp for what is stored and why).
 #include <cstdint>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,27 @@ NamedState getNamedState(const Checkpoint& c, const std::string& key) {
   }
   return st;
 }
+
+// Each body's model and fields, checked against what the scene's body writes
+// now, before any body is restored (so none is when a later one does not fit).
+std::vector<NamedState> bodyStates(const Checkpoint& c, const std::vector<std::unique_ptr<FloatingBody>>& bodies) {
+  std::vector<NamedState> states;
+  for (const auto& b : bodies) {
+    const std::string k = "body." + b->name();
+    if (!c.has(k + ".model")) c.fail("it has no body '" + b->name() + "'");
+    const std::string m = c.getString(k + ".model");
+    if (m != b->model()) c.fail("body '" + b->name() + "' is " + m + " there and " + b->model() + " in the scene");
+    states.push_back(getNamedState(c, k));
+    NamedState layout;
+    b->saveState(layout);
+    try {
+      states.back().requireLayoutOf(layout, "body '" + b->name() + "' (" + b->model() + ")");
+    } catch (const std::runtime_error& e) {
+      c.fail(e.what());
+    }
+  }
+  return states;
+}
 }  // namespace
 
 void Simulation::saveState(Checkpoint& c) const {
@@ -98,12 +121,7 @@ void Simulation::restoreState(const Checkpoint& c) {
   const auto nb_saved = c.getScalar<std::uint64_t>("sim.bodies");
   if (nb_saved != bodies_.size())
     c.fail("it holds " + std::to_string(nb_saved) + " bodies, the scene has " + std::to_string(bodies_.size()));
-  for (const auto& b : bodies_) {
-    const std::string k = "body." + b->name();
-    if (!c.has(k + ".model")) c.fail("it has no body '" + b->name() + "'");
-    const std::string m = c.getString(k + ".model");
-    if (m != b->model()) c.fail("body '" + b->name() + "' is " + m + " there and " + b->model() + " in the scene");
-  }
+  const std::vector<NamedState> states = bodyStates(c, bodies_);
 
   Particles q = p_;
   q.pos = c.getVec2("sim.pos");
@@ -139,20 +157,6 @@ void Simulation::restoreState(const Checkpoint& c) {
     if (nb.offset[i] > nb.offset[i + 1]) c.fail("the neighbour list is inconsistent");
   for (auto j : nb.index)
     if (j >= N) c.fail("the neighbour list refers to particle " + std::to_string(j));
-
-  // Each body's fields checked against those it writes now (so no body is
-  // restored when a later one does not fit).
-  std::vector<NamedState> states;
-  for (const auto& b : bodies_) {
-    states.push_back(getNamedState(c, "body." + b->name()));
-    NamedState layout;
-    b->saveState(layout);
-    try {
-      states.back().requireLayoutOf(layout, "body '" + b->name() + "' (" + b->model() + ")");
-    } catch (const std::runtime_error& e) {
-      c.fail(e.what());
-    }
-  }
 
   ppe_.restoreState(c);  // rebuilds cg_amg's kept hierarchy; throws on a bad record
   // Everything read and checked: commit.
