@@ -1,6 +1,8 @@
 // Simulation::saveState / restoreState: the checkpoint of the fluid core and
 // its bodies (see core/simulation.hpp for what is stored and why).
 #include <cstdint>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,54 @@ std::vector<E> enumsFrom(const std::vector<std::int8_t>& v) {
   std::vector<E> out(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) out[i] = static_cast<E>(v[i]);
   return out;
+}
+
+// A body's state: its field names in order, one a line, under KEY.fields
+// (so a reader of the file sees what there is), and each field's doubles
+// under KEY.state.NAME.
+void putNamedState(Checkpoint& c, const std::string& key, const NamedState& st) {
+  std::string names;
+  for (const auto& [name, values] : st.fields()) {
+    names += name + "\n";
+    c.put(key + ".state." + name, values);
+  }
+  c.putString(key + ".fields", names);
+}
+
+NamedState getNamedState(const Checkpoint& c, const std::string& key) {
+  NamedState st;
+  const std::string names = c.getString(key + ".fields");
+  std::size_t at = 0;
+  while (at < names.size()) {
+    const std::size_t end = names.find('\n', at);
+    if (end == std::string::npos) c.fail("record '" + key + ".fields' does not end in a newline");
+    const std::string name = names.substr(at, end - at);
+    if (name.empty() || st.has(name)) c.fail("record '" + key + ".fields' lists an empty or repeated name");
+    st.put(name, c.get<double>(key + ".state." + name));
+    at = end + 1;
+  }
+  return st;
+}
+
+// Each body's model and fields, checked against what the scene's body writes
+// now, before any body is restored (so none is when a later one does not fit).
+std::vector<NamedState> bodyStates(const Checkpoint& c, const std::vector<std::unique_ptr<FloatingBody>>& bodies) {
+  std::vector<NamedState> states;
+  for (const auto& b : bodies) {
+    const std::string k = "body." + b->name();
+    if (!c.has(k + ".model")) c.fail("it has no body '" + b->name() + "'");
+    const std::string m = c.getString(k + ".model");
+    if (m != b->model()) c.fail("body '" + b->name() + "' is " + m + " there and " + b->model() + " in the scene");
+    states.push_back(getNamedState(c, k));
+    NamedState layout;
+    b->saveState(layout);
+    try {
+      states.back().requireLayoutOf(layout, "body '" + b->name() + "' (" + b->model() + ")");
+    } catch (const std::runtime_error& e) {
+      c.fail(e.what());
+    }
+  }
+  return states;
 }
 }  // namespace
 
@@ -51,9 +101,9 @@ void Simulation::saveState(Checkpoint& c) const {
   for (const auto& b : bodies_) {
     const std::string k = "body." + b->name();
     c.putString(k + ".model", b->model());
-    std::vector<double> st;
+    NamedState st;
     b->saveState(st);
-    c.put(k + ".state", st);
+    putNamedState(c, k, st);
   }
   c.putScalar<std::uint64_t>("sim.bodies", bodies_.size());
   ppe_.saveState(c);
@@ -71,12 +121,7 @@ void Simulation::restoreState(const Checkpoint& c) {
   const auto nb_saved = c.getScalar<std::uint64_t>("sim.bodies");
   if (nb_saved != bodies_.size())
     c.fail("it holds " + std::to_string(nb_saved) + " bodies, the scene has " + std::to_string(bodies_.size()));
-  for (const auto& b : bodies_) {
-    const std::string k = "body." + b->name();
-    if (!c.has(k + ".model")) c.fail("it has no body '" + b->name() + "'");
-    const std::string m = c.getString(k + ".model");
-    if (m != b->model()) c.fail("body '" + b->name() + "' is " + m + " there and " + b->model() + " in the scene");
-  }
+  const std::vector<NamedState> states = bodyStates(c, bodies_);
 
   Particles q = p_;
   q.pos = c.getVec2("sim.pos");
@@ -112,9 +157,6 @@ void Simulation::restoreState(const Checkpoint& c) {
     if (nb.offset[i] > nb.offset[i + 1]) c.fail("the neighbour list is inconsistent");
   for (auto j : nb.index)
     if (j >= N) c.fail("the neighbour list refers to particle " + std::to_string(j));
-
-  std::vector<std::vector<double>> states;
-  for (const auto& b : bodies_) states.push_back(c.get<double>("body." + b->name() + ".state"));
 
   ppe_.restoreState(c);  // rebuilds cg_amg's kept hierarchy; throws on a bad record
   // Everything read and checked: commit.
