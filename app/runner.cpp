@@ -254,17 +254,26 @@ std::string interruptionText(const RunControl& ctl, const Simulation& sim, const
 
 /// One step; an integrator or body failure (e.g. CVODE's step limit) is a
 /// failed run like any other: it says when, the results are kept.
+/// The step never finished: the time is its start, the step its number.
+/// A non-finite position met by the neighbour search before the health
+/// checks ran is the non-finite check's failure.
 StepReport stepOrFail(Simulation& sim, double target) {
+  auto failed = [&](FailureCheck check, const std::exception& e) {
+    std::ostringstream m;
+    m << "at t = " << sim.time() << " s (step " << sim.stepCount() + 1 << "): " << e.what();
+    return SimulationError(check, sim.time(), sim.stepCount() + 1, m.str());
+  };
   try {
     return sim.step(target);
   } catch (const SimulationError&) {
     throw;
+  } catch (const NonFinitePosition& e) {
+    throw failed(FailureCheck::NonFinite, e);
   } catch (const std::exception& e) {
-    std::ostringstream m;
-    m << "at t = " << sim.time() << " s (step " << sim.stepCount() + 1 << "): " << e.what();
-    throw SimulationError(m.str());
+    throw failed(FailureCheck::Integrator, e);
   }
 }
+
 
 /// What a run needs to record how it ended.
 struct Ending {
@@ -329,16 +338,28 @@ std::string salvage(Ending& e, const std::string& what, bool resumable) {
   }
   try {
     e.out.setAttribute("status", "failed: " + msg);
+    // The failure record beside the status (docs/output.md): the results
+    // of the last finished step could not be written.
+    e.out.setFailure(failureCheckName(FailureCheck::OutputWrite), e.sim.time(), e.sim.stepCount());
   } catch (const std::exception&) {
     msg += "; the file's status could not be recorded";
   }
   return msg;
 }
 
+void noteFailure(RunSummary& sum, FailureCheck check, double time, long step) {
+  sum.failure_check = check;
+  sum.failure_time = time;
+  sum.failure_step = step;
+}
+
 /// Records how a run that did not complete ended: for a failed one the
-/// state at the failure (marked as such), then the status. A write failure
-/// on the way is salvaged like one in the loop.
-void recordEnd(Ending& e, const std::string& status, const std::string& failed_state, RunSummary& sum) {
+/// state at the failure (marked as such), then the status and, beside it
+/// and in `sum`, the failure record of `error` (when given). A write
+/// failure on the way is salvaged like one in the loop.
+void recordEnd(Ending& e, const std::string& status, const std::string& failed_state, RunSummary& sum,
+               const SimulationError* error = nullptr) {
+  if (error) noteFailure(sum, error->check(), error->time(), error->step());
   try {
     if (!failed_state.empty()) {
       try {
@@ -349,6 +370,7 @@ void recordEnd(Ending& e, const std::string& status, const std::string& failed_s
       }
     }
     e.out.setAttribute("status", status);
+    if (error) e.out.setFailure(failureCheckName(error->check()), error->time(), error->step());
   } catch (const std::exception& w) {
     sum.failure += "; then " + salvage(e, w.what(), sum.interrupted);
   }
@@ -477,11 +499,12 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
     sum.failure = e.what();
     // Keep the state at the failure for diagnosis, marked as such, then
     // record why.
-    recordEnd(ending, std::string("failed: ") + e.what(), e.what(), sum);
+    recordEnd(ending, std::string("failed: ") + e.what(), e.what(), sum, &e);
   } catch (const std::exception& e) {
     // Writing the results failed (a full disk, a lost device): the
     // simulation is sound, so keep what can be kept and make it resumable.
     sum.failure = salvage(ending, e.what(), stepping);
+    noteFailure(sum, FailureCheck::OutputWrite, sim.time(), sim.stepCount());
   }
   sum.steps = sim.stepCount();
   sum.linear_solver = sim.pressureSolver().linearSolverInUse();

@@ -3,6 +3,8 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,13 @@ struct RunSummary {
   /// checkpoint; `failure` says when, by what, and how to continue.
   bool interrupted = false;
   std::string failure;  ///< empty when completed
+  /// A failed run (not an interrupted one): the check that stopped it, the
+  /// simulated time and the step that failed, as the SimulationError (or,
+  /// for results that could not be written, OutputWrite) carried them; the
+  /// run file's failure_check, failure_time and failure_step say the same.
+  std::optional<FailureCheck> failure_check;
+  double failure_time = std::numeric_limits<double>::quiet_NaN();
+  long failure_step = -1;
   long steps = 0;
   double sim_time = 0.0;
   double wall_seconds = 0.0;

@@ -25,7 +25,7 @@ void CellGrid::build(const std::vector<Vec2>& pos, double cell_size) {
   Vec2 hi = -lo;
   for (const auto& x : pos) {
     // Checked per point: cwiseMin/Max skip a NaN, which would then reach cellOf.
-    if (!x.allFinite()) throw std::runtime_error("neighbour search: non-finite particle position");
+    if (!x.allFinite()) throw NonFinitePosition("neighbour search: non-finite particle position");
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }

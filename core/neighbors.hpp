@@ -13,11 +13,19 @@
 // stays valid while particles move by a fraction of l0.
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "particles.hpp"
 
 namespace mps2d {
+
+/// The search met a non-finite position (a NaN that reached the positions
+/// before the step's health checks): its own type, so that the runner can
+/// report the run's failure as the non-finite check, whatever the wording.
+struct NonFinitePosition : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct NeighborList {
   double radius = 0.0;

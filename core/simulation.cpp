@@ -103,6 +103,30 @@ StepReport Simulation::step(double t_target) {
   return r;
 }
 
+const char* failureCheckName(FailureCheck c) {
+  switch (c) {
+    case FailureCheck::NonFinite: return "non_finite";
+    case FailureCheck::EnergyJump: return "energy_jump";
+    case FailureCheck::PressureSolve: return "pressure_solve";
+    case FailureCheck::DtMin: return "dt_min";
+    case FailureCheck::Courant: return "courant";
+    case FailureCheck::ParticleEscaped: return "particle_escaped";
+    case FailureCheck::Integrator: return "integrator";
+    case FailureCheck::OutputWrite: return "output_write";
+    case FailureCheck::Other: return "other";
+  }
+  return "other";
+}
+
+bool failureCheckFromName(const std::string& name, FailureCheck& c) {
+  for (const FailureCheck k : kFailureChecks)
+    if (name == failureCheckName(k)) {
+      c = k;
+      return true;
+    }
+  return false;
+}
+
 double decimalTime(double t) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.15g", t);
@@ -151,7 +175,8 @@ double Simulation::nominalTimeStep() const {
       m << "at t = " << t_ << " s (step " << step_ << "): the Courant time step " << dt
         << " s fell below time.dt_min = " << s_.time.dt_min << " s (maximum speed " << umax
         << " m/s): the flow is blowing up";
-      throw SimulationError(m.str());
+      // The message names the steps done; the step that failed is the next.
+      throw SimulationError(FailureCheck::DtMin, t_, step_ + 1, m.str());
     }
   }
   return dt;
@@ -260,13 +285,13 @@ void Simulation::checkHealth(StepReport& r, const EnergyBudget& before) const {
       << r.pressure.iterations << " CG iterations on " << r.pressure.unknowns
       << " unknowns (solver.cg_tolerance = " << s_.pressure.cg_tolerance
       << ", solver.cg_max_iterations = " << s_.pressure.cg_max_iterations << ")";
-    throw SimulationError(m.str());
+    throw SimulationError(FailureCheck::PressureSolve, r.time, r.step, m.str());
   }
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (!p_.pos[i].allFinite() || !p_.vel[i].allFinite() || !std::isfinite(p_.pressure[i])) {
       m << "particle " << p_.id[i] << " (" << kindName(p_.kind[i]) << ") has a non-finite position, velocity or "
         << "pressure";
-      throw SimulationError(m.str());
+      throw SimulationError(FailureCheck::NonFinite, r.time, r.step, m.str());
     }
     const Vec2& x = p_.pos[i];
     if (x.x() < s_.domain_lo.x() || x.y() < s_.domain_lo.y() || x.x() > s_.domain_hi.x() ||
@@ -298,7 +323,7 @@ void Simulation::checkHealth(StepReport& r, const EnergyBudget& before) const {
           m << ": water thrown over the walls (a splash), not through them; raise the walls (tank.NAME.height) or "
                "close the tank (tank.NAME.open_top = false)";
       }
-      throw SimulationError(m.str());
+      throw SimulationError(FailureCheck::ParticleEscaped, r.time, r.step, m.str());
     }
   }
   r.courant = r.max_speed * r.dt / s_.l0;
@@ -315,7 +340,7 @@ void Simulation::checkHealth(StepReport& r, const EnergyBudget& before) const {
       << kindName(p_.kind[fastest]) << ") at (" << p_.pos[fastest].x() << ", " << p_.pos[fastest].y()
       << ") m, number density " << p_.number_density[fastest] / kc_.n0 << " n0, pressure " << p_.pressure[fastest]
       << " Pa): the step no longer resolves the flow; reduce time.dt or use time.adaptive = true";
-    throw SimulationError(m.str());
+    throw SimulationError(FailureCheck::Courant, r.time, r.step, m.str());
   }
   // Energy balance of the step (HealthSettings::max_energy_gain).
   const EnergyBudget after = energyBudget();
@@ -327,7 +352,7 @@ void Simulation::checkHealth(StepReport& r, const EnergyBudget& before) const {
       << "walls can supply, " << r.energy_gain << " times its allowance (kinetic energy before the step "
       << before.kinetic << " J/m; limit health.max_energy_gain = " << s_.health.max_energy_gain
       << "): the pressure solve is feeding the flow; reduce time.dt";
-    throw SimulationError(m.str());
+    throw SimulationError(FailureCheck::EnergyJump, r.time, r.step, m.str());
   }
 }
 

@@ -23,11 +23,50 @@
 
 namespace mps2d {
 
-/// A run that went wrong (NaN, CG not converging, particle escaping). The
-/// message says when and why; the program exits with code 1.
+/// Which check stopped a run. Declared once here so that the checks, the
+/// run file's `failure_check` attribute (docs/output.md) and the stability
+/// map's `check` column (analysis/stability_classify.hpp) name a failure by
+/// the same identifier, not by the wording of its message.
+enum class FailureCheck {
+  NonFinite,        ///< a non-finite position, velocity or pressure
+  EnergyJump,       ///< HealthSettings::max_energy_gain
+  PressureSolve,    ///< the pressure Poisson equation (eq 9) did not converge
+  DtMin,            ///< the Courant step fell below TimeSettings::dt_min
+  Courant,          ///< HealthSettings::max_courant
+  ParticleEscaped,  ///< a particle left the domain
+  Integrator,       ///< an exception from a body or its integrator during a step
+  OutputWrite,      ///< writing the results failed (the simulation itself is sound)
+  Other,            ///< a caller's own stop (e.g. a study's on_step criterion)
+};
+/// Every FailureCheck, in declaration order (for tests and tables).
+inline constexpr FailureCheck kFailureChecks[] = {
+    FailureCheck::NonFinite, FailureCheck::EnergyJump,      FailureCheck::PressureSolve,
+    FailureCheck::DtMin,     FailureCheck::Courant,         FailureCheck::ParticleEscaped,
+    FailureCheck::Integrator, FailureCheck::OutputWrite,    FailureCheck::Other};
+/// The identifier as written to files: "non_finite", "energy_jump",
+/// "pressure_solve", "dt_min", "courant", "particle_escaped", "integrator",
+/// "output_write", "other".
+const char* failureCheckName(FailureCheck c);
+/// The check with that identifier; false when `name` is none of them.
+bool failureCheckFromName(const std::string& name, FailureCheck& c);
+
+/// A run that went wrong (NaN, CG not converging, particle escaping). Carries
+/// which check fired, when and at which step as data; what() is the message
+/// for people, which says the same in words; the program exits with code 1.
 class SimulationError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// `time` is the simulated time the message names [s]; `step` the number
+  /// of the step that failed (1 is the first step of the run).
+  SimulationError(FailureCheck check, double time, long step, const std::string& message)
+      : std::runtime_error(message), check_(check), time_(time), step_(step) {}
+  FailureCheck check() const { return check_; }
+  double time() const { return time_; }
+  long step() const { return step_; }
+
+ private:
+  FailureCheck check_;
+  double time_;
+  long step_;
 };
 
 /// The time step. Output times are reached without cutting a step short:

@@ -364,6 +364,9 @@ void RunWriter::Impl::reopen(const fs::path& outdir, const std::string& stem_, c
       checkErr(H5Dset_extent(ds->get(), &keep), "H5Dset_extent /" + name);
     }
     writeStringAttr(root, "status", "running");
+    // The continued run has not failed (yet): a failure record of the run
+    // the checkpoint was taken after goes with its old status.
+    for (const char* a : {"failure_check", "failure_time", "failure_step"}) deleteAttrIfExists(root, a);
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     if (m.rfind("RunWriter: cannot continue", 0) == 0) throw;
@@ -701,6 +704,18 @@ void RunWriter::setNumberAttribute(const std::string& name, double value) {
   ErrorPrintingOff quiet;
   WriteTimer timer(impl_->write_seconds);
   writeScalarAttr(impl_->file.get(), name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value);
+  impl_->flushData();
+}
+
+void RunWriter::setFailure(const std::string& check, double time, long step) {
+  if (!impl_) throw std::logic_error("RunWriter::setFailure: moved-from writer");
+  impl_->requireOpen("setFailure");
+  ErrorPrintingOff quiet;
+  WriteTimer timer(impl_->write_seconds);
+  const hid_t root = impl_->file.get();
+  writeStringAttr(root, "failure_check", check);
+  writeScalarAttr(root, "failure_time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, time);
+  writeScalarAttr(root, "failure_step", H5T_STD_I64LE, H5T_NATIVE_INT64, static_cast<std::int64_t>(step));
   impl_->flushData();
 }
 

@@ -22,6 +22,14 @@
 //                           A file still saying "running" after the program
 //                           ended comes from a run that was killed (SIGKILL,
 //                           a power cut) or is still going.
+//     failure_check         (only in a failed run, beside status "failed: ...")
+//                           the check that stopped it, an identifier of
+//                           core/simulation.hpp's FailureCheck: non_finite,
+//                           energy_jump, pressure_solve, dt_min, courant,
+//                           particle_escaped, integrator, output_write, other
+//     failure_time          double [s], the simulated time the status names
+//     failure_step          int64, the number of the step that failed (1 is
+//                           the run's first step); a resume removes all three
 //     resumed               (only in a resumed run) one line per resume:
 //                           "at t = T s (step N): COMMAND LINE"
 //     compression           int32, the deflate level of the snapshot datasets
@@ -219,6 +227,11 @@ class RunWriter {
   void setAttribute(const std::string& name, const std::string& value);
   /// Same for a double attribute (e.g. "wall_seconds").
   void setNumberAttribute(const std::string& name, double value);
+  /// The failure record beside a "failed: ..." status: the root attributes
+  /// failure_check (string), failure_time (double [s]) and failure_step
+  /// (int64), then a flush. `check` is a FailureCheck identifier
+  /// (core/simulation.hpp, failureCheckName).
+  void setFailure(const std::string& check, double time, long step);
 
   /// Writes buffered series rows, H5Fflush, CSV flush, rewrites the XDMF.
   void flush();

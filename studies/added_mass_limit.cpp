@@ -125,15 +125,18 @@ Outcome runCase(const Case& c, const fs::path& scratch) {
     o.t.push_back(st.time);
     o.y.push_back(y);
     // Stop a run that has left (saves the rest of it); runScene records the
-    // SimulationError as the run's failure.
-    if (!(std::abs(y - y0) <= kHeight)) throw SimulationError("left: centre moved more than H from its start");
+    // SimulationError as the run's failure, check Other: this study's own
+    // criterion, the only one of the run that is neither a health check nor
+    // the body's integrator.
+    if (!(std::abs(y - y0) <= kHeight))
+      throw SimulationError(FailureCheck::Other, st.time, st.step, "left: centre moved more than H from its start");
   };
   const RunSummary sum = runScene(d, scratch, ctl);
   fs::remove_all(scratch);
   o.wall = sum.wall_seconds;
   if (!sum.completed) {
     o.diverged = true;
-    o.why = sum.failure.rfind("left", 0) == 0 ? "left" : "failed: " + sum.failure.substr(0, 120);
+    o.why = sum.failure_check == FailureCheck::Other ? "left" : "failed: " + sum.failure.substr(0, 120);
     return o;
   }
   if (o.y.empty()) {

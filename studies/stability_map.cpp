@@ -327,17 +327,21 @@ int runChild(const Options& o, int k) {
                            s.angular_velocity};
     track << p.t << "," << p.x << "," << p.y << "," << p.angle << "," << p.vx << "," << p.vy << "," << p.omega << "\n"
           << std::flush;
+    // These stops are the map's own criteria (check Other in the run's
+    // failure record); collect classifies them from track.csv, which holds
+    // the step that tripped them.
     if (have_prev)
       if (const auto kick = st::kickBetween(prev, p, lim))
-        throw SimulationError("stability_map: stopped, a body kick: " + *kick);
+        throw SimulationError(FailureCheck::Other, r.time, r.step, "stability_map: stopped, a body kick: " + *kick);
     prev = p;
     have_prev = true;
     // A physical end stops the run: it is the case's outcome, and what the
     // fluid does after the body has turned over is not what is mapped.
     if (const auto ev = st::physicalEvent(p, cs.box, lim))
-      throw SimulationError("stability_map: stopped, the body " +
-                            std::string(ev->outcome == st::Outcome::Capsized ? "capsized" : "left the tank") + ": " +
-                            ev->detail);
+      throw SimulationError(FailureCheck::Other, r.time, r.step,
+                            "stability_map: stopped, the body " +
+                                std::string(ev->outcome == st::Outcome::Capsized ? "capsized" : "left the tank") +
+                                ": " + ev->detail);
   };
   std::string shown;
   for (const auto& v : cs.overrides) shown += " --set '" + v + "'";
@@ -346,6 +350,9 @@ int runChild(const Options& o, int k) {
   if (!sum.completed) std::fprintf(stderr, "case %d: the run stopped: %s\n", k, sum.failure.c_str());
   writeKeyValues(dir / "result.txt", {{"completed", sum.completed ? "1" : "0"},
                                       {"failure", sum.failure},
+                                      {"failure_check", sum.failure_check ? failureCheckName(*sum.failure_check) : ""},
+                                      {"failure_time_s", sum.failure_check ? num(sum.failure_time, 17) : ""},
+                                      {"failure_step", sum.failure_check ? std::to_string(sum.failure_step) : ""},
                                       {"sim_time_s", num(sum.sim_time, 17)},
                                       {"steps", std::to_string(sum.steps)},
                                       {"particles", std::to_string(sum.particles)},

@@ -81,4 +81,18 @@ inline double doubleAttribute(const std::filesystem::path& file, const std::stri
   return v;
 }
 
+/// The integer attribute `name` of `object` (read as int64); -1 when missing.
+inline long long int64Attribute(const std::filesystem::path& file, const std::string& object, const std::string& name) {
+  long long v = -1;
+  const hid_t f = openReadOnly(file);
+  if (f < 0) return v;
+  if (H5Aexists_by_name(f, object.c_str(), name.c_str(), H5P_DEFAULT) > 0) {
+    const hid_t a = H5Aopen_by_name(f, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+    H5Aread(a, H5T_NATIVE_LLONG, &v);
+    H5Aclose(a);
+  }
+  H5Fclose(f);
+  return v;
+}
+
 }  // namespace mps2d::h5test
