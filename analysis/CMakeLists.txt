@@ -11,4 +11,5 @@ set_target_properties(mps2d_analysis PROPERTIES EXPORT_NAME analysis)
 target_include_directories(mps2d_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mps2d>)
-target_link_libraries(mps2d_analysis PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:mps2d_warnings>)
+# core: the run's failure identifiers (FailureCheck) the stability classifier maps.
+target_link_libraries(mps2d_analysis PRIVATE Eigen3::Eigen mps2d::core $<BUILD_INTERFACE:mps2d_warnings>)

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "core/simulation.hpp"
+
 namespace mps2d::stability {
 
 const char* outcomeName(Outcome o) {
@@ -58,6 +60,23 @@ std::optional<std::string> kickBetween(const TrackPoint& a, const TrackPoint& b,
   if (!(acc > lim.kick_accel)) return std::nullopt;  // NaN: the non-finite check's
   return fmt("the body accelerated at %.4g m/s^2 (%.3g g) between t = %.6g and %.6g s", acc, acc / 9.81, a.t, b.t) +
          fmt(", above the kick limit %.4g m/s^2", lim.kick_accel);
+}
+
+std::optional<Outcome> outcomeOfCheck(const std::string& check) {
+  FailureCheck c;
+  if (!failureCheckFromName(check, c)) return std::nullopt;
+  switch (c) {  // no default: a new FailureCheck must be given its outcome here
+    case FailureCheck::NonFinite:
+    case FailureCheck::EnergyJump:
+    case FailureCheck::PressureSolve:
+    case FailureCheck::DtMin:
+    case FailureCheck::Courant:
+    case FailureCheck::ParticleEscaped:
+    case FailureCheck::Integrator:
+    case FailureCheck::Other: return Outcome::Diverged;
+    case FailureCheck::OutputWrite: return Outcome::Crash;  // the simulation was sound; its record is not whole
+  }
+  return std::nullopt;
 }
 
 Diagnostic parseDiagnostic(const std::string& m) {
@@ -142,8 +161,11 @@ Classification classify(const CaseRecord& r, const TankBox& tank, const Limits& 
   }
   if (c.check.empty()) {
     if (!r.failure.empty()) {
-      const Diagnostic d = parseDiagnostic(r.failure);
-      c.outcome = Outcome::Diverged;
+      // The run's own failure record; the message's wording only for a
+      // result written before the record existed.
+      const Diagnostic d = r.failure_check.empty() ? parseDiagnostic(r.failure)
+                                                   : Diagnostic{r.failure_check, r.failure_time};
+      c.outcome = outcomeOfCheck(d.check).value_or(Outcome::Diverged);
       c.check = d.check;
       c.end_time = std::isfinite(d.time) ? d.time : r.sim_time;
       c.detail = r.failure;

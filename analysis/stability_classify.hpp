@@ -22,7 +22,11 @@
 //             tank, x offset A sin(2 pi t / T), eq 24): physical;
 //   diverged  the run stopped with a diagnostic (a health check of
 //             core/simulation.cpp or an integrator/body failure); `check`
-//             names which, `end_time` when;
+//             is the run's failure identifier (core/simulation.hpp,
+//             FailureCheck: non_finite, energy_jump, pressure_solve, dt_min,
+//             courant, particle_escaped, integrator, other), `end_time` the
+//             failure's time; a run whose results could not be written
+//             (output_write) is a crash, not a divergence;
 //   stable    the run reached its end time with none of the above.
 #include <limits>
 #include <optional>
@@ -70,11 +74,18 @@ struct PhysicalEvent {
 /// The physical event at this point, if any (capsize is tested first).
 std::optional<PhysicalEvent> physicalEvent(const TrackPoint& p, const TankBox& tank, const Limits& lim);
 
-/// What a run's failure message says: which check fired and at what time
-/// ("at t = X s" in every message of core/simulation.cpp and app/runner.cpp).
-/// check: non_finite, energy_jump, pressure_solve, courant, dt_min,
-/// particle_escaped, integrator (an exception from a body or its integrator,
-/// wrapped by app/runner.cpp), or other.
+/// The outcome of a run stopped by the failure check `check` (a
+/// FailureCheck identifier, core/simulation.hpp): Diverged for the health
+/// checks, the integrator and a caller's own stop (other), Crash for
+/// output_write; nullopt for a string that is no identifier.
+std::optional<Outcome> outcomeOfCheck(const std::string& check);
+
+/// Fallback for a result.txt written before runs recorded their failure
+/// check (CaseRecord::failure_check empty): the check and time read back
+/// from the failure message's wording ("at t = X s" and the phrases of
+/// core/simulation.cpp and app/runner.cpp as they were worded then). New
+/// results never take this path; a rewording of a message does not reach
+/// the classification.
 struct Diagnostic {
   std::string check;
   double time = std::numeric_limits<double>::quiet_NaN();
@@ -92,6 +103,8 @@ struct CaseRecord {
   bool have_result = false;  ///< the child wrote its result
   bool completed = false;    ///< the run reached end_time
   std::string failure;       ///< the run's diagnostic, empty when completed
+  std::string failure_check; ///< its FailureCheck identifier (empty: an old result, see parseDiagnostic)
+  double failure_time = std::numeric_limits<double>::quiet_NaN();  ///< its time [s]
   double sim_time = 0;       ///< where the run stopped [s]
   double end_time = 0;       ///< the end time asked for [s]
   std::vector<TrackPoint> track;

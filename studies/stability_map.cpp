@@ -14,8 +14,11 @@
 // (--child K, in-process runScene) under a supervisor that kills it after
 // --timeout seconds of wall time, so a hang or a crash becomes a row of the
 // table, never a lost case; the supervisor records how the child ended
-// (OUT/case_K/process.txt), the child its result (result.txt) and the body's
-// track after every step (track.csv, flushed as it goes, so a crash keeps it).
+// (OUT/case_K/process.txt), the child its result (result.txt: completed, the
+// failure message and its record failure_check, failure_time_s and
+// failure_step, which the classifier reads instead of the message) and the
+// body's track after every step (track.csv, flushed as it goes, so a crash
+// keeps it).
 //
 // A scene with a wavemaker (the flume, data/flume_breakwater.ini, seed
 // section 3.2) is forced by its waves instead: the amplitude axis is the wave
@@ -518,6 +521,8 @@ int collect(const std::string& outdir) {
     r.have_result = readKeyValues(e.path() / "result.txt", res);
     r.completed = str(res, "completed") == "1";
     r.failure = str(res, "failure");
+    r.failure_check = str(res, "failure_check");  // empty in a result.txt written before it existed
+    r.failure_time = dbl(res, "failure_time_s");
     r.sim_time = r.have_result ? dbl(res, "sim_time_s") : 0.0;
     r.end_time = dbl(params, "end_time_s");
     r.track = readTrack(e.path() / "track.csv");

@@ -1,13 +1,22 @@
 // The stability map's classifier (analysis/stability_classify) on
-// synthetic records: each class (stable, diverged with each check, the body
-// kick, capsized, left the tank, timeout, crash), the order in which they
-// are decided, and the parsing of the runs' own diagnostics (the messages
-// below are those core/simulation.cpp and app/runner.cpp write).
+// synthetic tracks: each class (stable, diverged with each check, the body
+// kick, capsized, left the tank, timeout, crash) and the order in which they
+// are decided. The failures classified are real ones: each health check,
+// the runner's integrator wrapping and a caller's own stop are provoked in
+// small runs through runScene, the path a stability_map child takes, so a
+// reworded message or a new check cannot slip past the classifier.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
 
 #include "analysis/stability_classify.hpp"
+#include "app/runner.hpp"
+#include "validation_support.hpp"
 
 using namespace mps2d::stability;
 
@@ -42,6 +51,82 @@ CaseRecord ran(double sim_time, const std::string& failure, std::vector<TrackPoi
   return r;
 }
 
+namespace fs = std::filesystem;
+using mps2d::FailureCheck;
+using mps2d::failureCheckName;
+
+/// A 0.1 m x 0.1 m tank with 60 fluid particles (cheap to step).
+const std::string kSmallTank =
+    "[domain]\nl0 = 0.01\n[time]\nend_time = 0.05\ndt = 1e-3\n[output]\nsnapshot_interval = 0.05\n"
+    "[tank.main]\nwidth = 0.1\nheight = 0.1\n[water.body]\nx = 0\ny = 0\nwidth = 0.1\nheight = 0.06\n";
+
+/// A run stopped by one check, as runScene reports it.
+mps2d::RunSummary runToFailure(const mps2d::SceneDescription& d, const std::string& tag,
+                               const mps2d::RunControl& ctl = {}) {
+  const fs::path out = fs::temp_directory_path() / ("mps2d_classify_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const auto s = mps2d::runScene(d, out, ctl);
+  fs::remove_all(out);
+  return s;
+}
+
+mps2d::SceneDescription smallTank(const std::vector<std::string>& sets) {
+  return mps2d::parseScene(kSmallTank, "small_tank.ini", sets);
+}
+mps2d::SceneDescription provokedStillWater(std::vector<std::string> sets) {
+  // The blow-up of tests/test_divergence_checks.cpp: a 0.02 s step.
+  sets.insert(sets.end(), {"time.dt=0.02", "time.end_time=0.5"});
+  return mps2d::readScene(mps2d::validation::dataPath("still_water.ini"), sets);
+}
+
+/// One real failure of every FailureCheck a run can provoke cheaply
+/// (output_write needs a failing disk: it is covered by the table test).
+std::map<FailureCheck, mps2d::RunSummary> realFailures() {
+  std::map<FailureCheck, mps2d::RunSummary> f;
+  f[FailureCheck::PressureSolve] = runToFailure(smallTank({"solver.cg_max_iterations=1"}), "cg");
+  // After step 1 the water moves at ~g dt: C l0 / u_max is below dt_min.
+  f[FailureCheck::DtMin] =
+      runToFailure(smallTank({"time.adaptive=true", "time.courant=1e-4", "time.dt_min=9.9e-4"}), "dtmin");
+  f[FailureCheck::Courant] = runToFailure(smallTank({"health.max_courant=1e-6"}), "courant");
+  f[FailureCheck::EnergyJump] = runToFailure(provokedStillWater({"health.max_courant=0"}), "energy");
+  f[FailureCheck::ParticleEscaped] = runToFailure(
+      provokedStillWater({"health.max_courant=0", "health.max_energy_gain=0", "solver.collision_overlap=0"}), "escape");
+  // A NaN velocity put into the state after step 2: the next step's
+  // positions are not finite.
+  mps2d::RunControl nan;
+  nan.on_step = [](const mps2d::Simulation& sim, const mps2d::StepReport& r) {
+    if (r.step != 2) return;
+    auto& p = const_cast<mps2d::Simulation&>(sim).particles();  // the fault injected by hand
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.role[i] == mps2d::Role::Fluid) {
+        p.vel[i].x() = std::nan("");
+        return;
+      }
+  };
+  f[FailureCheck::NonFinite] = runToFailure(smallTank({}), "nan", nan);
+  f[FailureCheck::Integrator] = runToFailure(
+      mps2d::readScene(mps2d::validation::dataPath("oscillating_tank.ini"),
+                       {"domain.l0=0.02", "body.barge.model=equation_of_motion", "body.barge.integrator.scheme=cvode_bdf",
+                        "body.barge.integrator.max_steps=1", "time.end_time=0.05"}),
+      "cvode");
+  // A caller's own stop, as stability_map's on_step throws it.
+  mps2d::RunControl stop;
+  stop.on_step = [](const mps2d::Simulation&, const mps2d::StepReport& r) {
+    if (r.step == 3)
+      throw mps2d::SimulationError(FailureCheck::Other, r.time, r.step, "stability_map: stopped, the body capsized");
+  };
+  f[FailureCheck::Other] = runToFailure(smallTank({}), "other", stop);
+  return f;
+}
+
+/// The record stability_map's collect reads back from a child's result.txt.
+CaseRecord recordOf(const mps2d::RunSummary& s) {
+  CaseRecord r = ran(s.sim_time, s.failure, quiet(s.sim_time));
+  r.failure_check = s.failure_check ? failureCheckName(*s.failure_check) : "";
+  r.failure_time = s.failure_time;
+  return r;
+}
+
 }  // namespace
 
 TEST(StabilityClassify, StableRunReachesItsEnd) {
@@ -55,48 +140,67 @@ TEST(StabilityClassify, StableRunReachesItsEnd) {
   EXPECT_NEAR(c.max_accel, 0.158 * 5.0 * M_PI / 180.0 * 4 * M_PI * M_PI, 0.05);
 }
 
-TEST(StabilityClassify, ParsesEachHealthCheck) {
-  struct Case {
-    const char* message;
-    const char* check;
-    double t;
-  } cases[] = {
-      {"at t = 1.25 s (step 300, dt = 0.001 s): particle 17 (fluid) has a non-finite position, velocity or pressure",
-       "non_finite", 1.25},
-      {"at t = 0.5 s (step 40, dt = 0.002 s): the fluid gained 3.2 J/m of mechanical energy in one step beyond what "
-       "gravity and the moving walls can supply, 12 times its allowance (kinetic energy before the step 0.1 J/m; limit "
-       "health.max_energy_gain = 10): the pressure solve is feeding the flow; reduce time.dt",
-       "energy_jump", 0.5},
-      {"at t = 2 s (step 900, dt = 0.001 s): the pressure solve (eq 9) did not converge: relative residual 0.1 after "
-       "2000 CG iterations on 500 unknowns (solver.cg_tolerance = 1e-08, solver.cg_max_iterations = 2000)",
-       "pressure_solve", 2.0},
-      {"at t = 0.964363 s (step 103, dt = 0.00824144 s): the fastest fluid particle moved 1.2783 l0 in one step "
-       "(speed 3.10214 m/s, limit health.max_courant = 1): the step no longer resolves the flow; reduce time.dt or use "
-       "time.adaptive = true",
-       "courant", 0.964363},
-      {"at t = 0.75 s (step 80): the Courant time step 1e-08 s fell below time.dt_min = 1e-07 s (maximum speed 40 m/s): "
-       "the flow is blowing up",
-       "dt_min", 0.75},
-      {"at t = 1.5 s (step 200, dt = 0.001 s): particle 3 (fluid) escaped the domain at (0.9, 0.2) m, outside [-0.1, "
-       "0.8] x [-0.1, 1.1] m, with speed 5 m/s",
-       "particle_escaped", 1.5},
-      {"at t = 1.75 s (step 412): CVODE: CVode failed at t = 1.7 with flag -4 (CV_CONV_FAILURE)", "integrator", 1.75},
-      {"something unexpected", "other", NAN},
-  };
-  for (const auto& k : cases) {
-    const Diagnostic d = parseDiagnostic(k.message);
-    EXPECT_EQ(d.check, k.check) << k.message;
-    if (std::isnan(k.t))
-      EXPECT_TRUE(std::isnan(d.time));
-    else
-      EXPECT_DOUBLE_EQ(d.time, k.t) << k.message;
-    const auto c = classify(ran(std::isnan(k.t) ? 1.0 : k.t, k.message, quiet(std::isnan(k.t) ? 1.0 : k.t)), tank(),
-                            limits());
-    EXPECT_EQ(c.outcome, Outcome::Diverged);
-    EXPECT_EQ(c.check, k.check);
-    EXPECT_EQ(c.detail, k.message);
-    EXPECT_DOUBLE_EQ(c.end_time, std::isnan(k.t) ? 1.0 : k.t);  // no time in the message: where the run stopped
+TEST(StabilityClassify, EveryCheckIdHasItsOutcome) {
+  // Every FailureCheck: the health checks, the integrator and a caller's
+  // stop are a divergence; results that could not be written are a crash.
+  const std::map<std::string, Outcome> expected = {
+      {"non_finite", Outcome::Diverged}, {"energy_jump", Outcome::Diverged},  {"pressure_solve", Outcome::Diverged},
+      {"dt_min", Outcome::Diverged},     {"courant", Outcome::Diverged},      {"particle_escaped", Outcome::Diverged},
+      {"integrator", Outcome::Diverged}, {"output_write", Outcome::Crash},    {"other", Outcome::Diverged}};
+  std::size_t n = 0;
+  for (const FailureCheck k : mps2d::kFailureChecks) {
+    const std::string id = failureCheckName(k);
+    ASSERT_EQ(expected.count(id), 1u) << id << ": a FailureCheck without its expected outcome here";
+    FailureCheck back{};
+    ASSERT_TRUE(mps2d::failureCheckFromName(id, back)) << id;
+    EXPECT_EQ(back, k) << id;
+    ASSERT_TRUE(outcomeOfCheck(id).has_value()) << id;
+    EXPECT_EQ(*outcomeOfCheck(id), expected.at(id)) << id;
+    CaseRecord r = ran(1.0, "a message the classifier does not read", quiet(1.0));
+    r.failure_check = id;
+    r.failure_time = 0.75;
+    const auto c = classify(r, tank(), limits());
+    EXPECT_EQ(c.outcome, expected.at(id)) << id;
+    EXPECT_EQ(c.check, id);
+    EXPECT_DOUBLE_EQ(c.end_time, 0.75);
+    ++n;
   }
+  EXPECT_EQ(n, expected.size());
+  EXPECT_FALSE(outcomeOfCheck("no_such_check").has_value());
+}
+
+TEST(StabilityClassify, ClassifiesRealFailuresByTheirCheck) {
+  for (const auto& [check, s] : realFailures()) {
+    const std::string id = failureCheckName(check);
+    SCOPED_TRACE(id + ": " + s.failure);
+    std::printf("  %s (step %ld, t = %.6g s): %.160s\n", id.c_str(), s.failure_step, s.failure_time, s.failure.c_str());
+    ASSERT_FALSE(s.completed);
+    ASSERT_TRUE(s.failure_check.has_value());
+    EXPECT_EQ(failureCheckName(*s.failure_check), id);
+    EXPECT_GE(s.failure_step, 1);
+    const auto c = classify(recordOf(s), tank(), limits());
+    EXPECT_EQ(c.outcome, Outcome::Diverged);
+    EXPECT_EQ(c.check, id);
+    EXPECT_EQ(c.detail, s.failure);
+    EXPECT_DOUBLE_EQ(c.end_time, s.failure_time);
+    // The fallback for results written before the failure record: the
+    // message's wording still names the same check and time (to the 6
+    // digits the message prints).
+    const Diagnostic d = parseDiagnostic(s.failure);
+    EXPECT_EQ(d.check, id);
+    if (check != FailureCheck::Other) {
+      EXPECT_NEAR(d.time, s.failure_time, 1e-5 * std::max(1.0, s.failure_time));
+    }
+  }
+}
+
+TEST(StabilityClassify, OldResultsFallBackToTheMessage) {
+  // A result.txt without failure_check: the message's time and wording.
+  const std::string m = "something unexpected";
+  const auto c = classify(ran(1.0, m, quiet(1.0)), tank(), limits());
+  EXPECT_EQ(c.outcome, Outcome::Diverged);
+  EXPECT_EQ(c.check, "other");
+  EXPECT_DOUBLE_EQ(c.end_time, 1.0);  // no time in the message: where the run stopped
 }
 
 TEST(StabilityClassify, Capsize) {
@@ -161,10 +265,10 @@ TEST(StabilityClassify, KickBeforeAPhysicalEventIsADivergence) {
   // The angular part: 100 rad/s^2 at r = 0.158 m is 15.8 m/s^2.
   EXPECT_NEAR(accelerationBetween({0, 0, 0, 0, 0, 0, 0}, {0.1, 0, 0, 0, 0, 0, 10.0}, 0.158), 15.8, 1e-9);
   // A kick that hides in a run a health check stops later is still the kick.
-  const auto e = classify(ran(0.9, "at t = 0.9 s (step 90, dt = 0.01 s): particle 3 (fluid) has a non-finite "
-                                   "position, velocity or pressure",
-                              track),
-                          tank(), lim);
+  CaseRecord late = ran(0.9, "the run's message", track);
+  late.failure_check = failureCheckName(FailureCheck::NonFinite);
+  late.failure_time = 0.9;
+  const auto e = classify(late, tank(), lim);
   EXPECT_EQ(e.check, "body_kick");
 }
 
