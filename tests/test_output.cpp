@@ -906,6 +906,36 @@ TEST(RunWriter, NumberAttributeIsADoubleAndReplacesAnyType) {
   EXPECT_GE(w.writeSeconds(), 0.0);
 }
 
+// The failure record beside a "failed: ..." status (docs/output.md): a
+// string, a double and an int64, and a resume (the run goes on) removes it.
+TEST(RunWriter, FailureRecordIsTypedAndAResumeRemovesIt) {
+  TempDir tmp;
+  {
+    RunWriter w(tmp.path(), "f", describedMeta(), kCountColumns);
+    w.appendSeries({0.0, 0.0, 0.0});
+    w.writeSnapshot(0.0, 0, makeParticles());
+    w.setAttribute("status", "failed: at t = 0.25 s (step 7): a reason");
+    w.setFailure("courant", 0.25, 7);
+  }
+  {
+    hid_t fid = openFile(tmp.path() / "f.h5");
+    ASSERT_GE(fid, 0);
+    H5 f(fid, H5Fclose);
+    EXPECT_EQ(readStringAttr(fid, "/", "failure_check"), "courant");
+    EXPECT_EQ(attributeClass(fid, "/", "failure_time"), H5T_FLOAT);
+    EXPECT_EQ(readScalarAttr<double>(fid, "/", "failure_time", H5T_NATIVE_DOUBLE), 0.25);
+    EXPECT_EQ(attributeClass(fid, "/", "failure_step"), H5T_INTEGER);
+    EXPECT_EQ(readScalarAttr<std::int64_t>(fid, "/", "failure_step", H5T_NATIVE_INT64), 7);
+  }
+  { RunWriter w = RunWriter::reopen(tmp.path(), "f", kCountColumns, 1, 1); }
+  hid_t fid = openFile(tmp.path() / "f.h5");
+  ASSERT_GE(fid, 0);
+  H5 f(fid, H5Fclose);
+  EXPECT_EQ(readStringAttr(fid, "/", "status"), "running");
+  for (const char* a : {"failure_check", "failure_time", "failure_step"})
+    EXPECT_EQ(H5Aexists_by_name(fid, "/", a, H5P_DEFAULT), 0) << a;
+}
+
 TEST(RunWriter, CompressionFiltersAndBitIdenticalData) {
   TempDir tmp;
   const Particles p = manyParticles(70000);  // more than one chunk (65536 rows)
