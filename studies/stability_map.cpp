@@ -14,8 +14,11 @@
 // (--child K, in-process runScene) under a supervisor that kills it after
 // --timeout seconds of wall time, so a hang or a crash becomes a row of the
 // table, never a lost case; the supervisor records how the child ended
-// (OUT/case_K/process.txt), the child its result (result.txt) and the body's
-// track after every step (track.csv, flushed as it goes, so a crash keeps it).
+// (OUT/case_K/process.txt), the child its result (result.txt: completed, the
+// failure message and its record failure_check, failure_time_s and
+// failure_step, which the classifier reads instead of the message) and the
+// body's track after every step (track.csv, flushed as it goes, so a crash
+// keeps it).
 //
 // A scene with a wavemaker (the flume, data/flume_breakwater.ini, seed
 // section 3.2) is forced by its waves instead: the amplitude axis is the wave
@@ -327,17 +330,21 @@ int runChild(const Options& o, int k) {
                            s.angular_velocity};
     track << p.t << "," << p.x << "," << p.y << "," << p.angle << "," << p.vx << "," << p.vy << "," << p.omega << "\n"
           << std::flush;
+    // These stops are the map's own criteria (check Other in the run's
+    // failure record); collect classifies them from track.csv, which holds
+    // the step that tripped them.
     if (have_prev)
       if (const auto kick = st::kickBetween(prev, p, lim))
-        throw SimulationError("stability_map: stopped, a body kick: " + *kick);
+        throw SimulationError(FailureCheck::Other, r.time, r.step, "stability_map: stopped, a body kick: " + *kick);
     prev = p;
     have_prev = true;
     // A physical end stops the run: it is the case's outcome, and what the
     // fluid does after the body has turned over is not what is mapped.
     if (const auto ev = st::physicalEvent(p, cs.box, lim))
-      throw SimulationError("stability_map: stopped, the body " +
-                            std::string(ev->outcome == st::Outcome::Capsized ? "capsized" : "left the tank") + ": " +
-                            ev->detail);
+      throw SimulationError(FailureCheck::Other, r.time, r.step,
+                            "stability_map: stopped, the body " +
+                                std::string(ev->outcome == st::Outcome::Capsized ? "capsized" : "left the tank") +
+                                ": " + ev->detail);
   };
   std::string shown;
   for (const auto& v : cs.overrides) shown += " --set '" + v + "'";
@@ -346,6 +353,9 @@ int runChild(const Options& o, int k) {
   if (!sum.completed) std::fprintf(stderr, "case %d: the run stopped: %s\n", k, sum.failure.c_str());
   writeKeyValues(dir / "result.txt", {{"completed", sum.completed ? "1" : "0"},
                                       {"failure", sum.failure},
+                                      {"failure_check", sum.failure_check ? failureCheckName(*sum.failure_check) : ""},
+                                      {"failure_time_s", sum.failure_check ? num(sum.failure_time, 17) : ""},
+                                      {"failure_step", sum.failure_check ? std::to_string(sum.failure_step) : ""},
                                       {"sim_time_s", num(sum.sim_time, 17)},
                                       {"steps", std::to_string(sum.steps)},
                                       {"particles", std::to_string(sum.particles)},
@@ -511,6 +521,8 @@ int collect(const std::string& outdir) {
     r.have_result = readKeyValues(e.path() / "result.txt", res);
     r.completed = str(res, "completed") == "1";
     r.failure = str(res, "failure");
+    r.failure_check = str(res, "failure_check");  // empty in a result.txt written before it existed
+    r.failure_time = dbl(res, "failure_time_s");
     r.sim_time = r.have_result ? dbl(res, "sim_time_s") : 0.0;
     r.end_time = dbl(params, "end_time_s");
     r.track = readTrack(e.path() / "track.csv");
