@@ -4,7 +4,9 @@
 // a small tank: a sloshing disturbance decays much faster with the zone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "app/scene.hpp"
 #include "waves/damping_zone.hpp"
@@ -83,10 +85,57 @@ TEST(FlumeAbsorber, DampsFreeFluidInTheZoneOnlyAndRemovesTheDragImpulse) {
   }
 }
 
+namespace {
+
+/// Linear (Airy) wavelength of period T in depth h, solved here on its own
+/// from the dispersion relation omega^2 = g k tanh(k h) by bisection on k
+/// (g k tanh(k h) grows with k): an independent computation, not the
+/// library's waves::wavenumber.
+double dispersionWavelength(double T, double h, double g) {
+  const double omega = 2.0 * M_PI / T;
+  auto lhs = [&](double k) { return g * k * std::tanh(k * h); };
+  // tanh(x) <= 1 and tanh(x) <= x put k above both the deep-water root
+  // omega^2/g and the shallow-water one omega/sqrt(g h); double from there
+  // until the left side passes omega^2.
+  double lo = std::max(omega * omega / g, omega / std::sqrt(g * h)), hi = 2.0 * lo;
+  while (lhs(hi) < omega * omega) lo = hi, hi *= 2.0;
+  for (int i = 0; i < 200; ++i) {
+    const double k = 0.5 * (lo + hi);
+    (lhs(k) < omega * omega ? lo : hi) = k;
+  }
+  return 2.0 * M_PI / (0.5 * (lo + hi));
+}
+
+}  // namespace
+
+// The default absorber is one linear wavelength of the design wave
+// (waves/damping_zone.hpp: the usual minimum for a damping zone).
 TEST(FlumeAbsorber, DefaultLengthIsOneWavelength) {
-  // Seed Table 1: T = 1.285 s at h = 0.82 m has L = 2.498 m.
-  EXPECT_NEAR(defaultAbsorberLength(1.285, 0.82, 9.81), 2.498, 0.005 * 2.498);
-  EXPECT_EQ(defaultAbsorberLength(1.6, 1.02, 9.81), waves::wavelength(1.6, 1.02, 9.81));
+  const double g = 9.81;
+  // Seed Table 1 (the flume's published wave): T = 1.285 s at h = 0.82 m has
+  // L = 2.498 m, given to 4 figures; 0.5 % allows their rounding and g.
+  EXPECT_NEAR(defaultAbsorberLength(1.285, 0.82, g), 2.498, 0.005 * 2.498);
+  // From deep to shallow water, against the dispersion relation solved
+  // here: both solve the same equation to round-off, so 1e-9 relative
+  // leaves only the two iterations' stopping points; a wrong relation
+  // (the deep- or shallow-water formula, g or h off) is off by 0.1 % or more.
+  struct Case {
+    double T, h;
+  };
+  for (const Case c : {Case{1.285, 0.82}, Case{1.6, 1.02}, Case{0.5, 1.0}, Case{10.0, 10.0}, Case{20.0, 2.0},
+                       Case{2.0, 0.3}, Case{0.8, 0.05}}) {
+    const double L = defaultAbsorberLength(c.T, c.h, g), ref = dispersionWavelength(c.T, c.h, g);
+    std::printf("T = %g s, h = %g m: default length %.9g m, dispersion relation %.9g m\n", c.T, c.h, L, ref);
+    EXPECT_NEAR(L / ref, 1.0, 1e-9) << "T = " << c.T << " s, h = " << c.h << " m";
+  }
+  // The two limits of the relation in closed form. Deep water (T = 0.5 s,
+  // h = 1 m: k h = 16, tanh = 1 - 3e-14): L = g T^2 / (2 pi).
+  EXPECT_NEAR(defaultAbsorberLength(0.5, 1.0, g) / (g * 0.25 / (2.0 * M_PI)), 1.0, 1e-12);
+  // Shallow water (T = 20 s, h = 2 m: k h = 0.14): L = T sqrt(g h) (1 - (k h)^2/6 + O((k h)^4)),
+  // 0.34 % short of the long-wave length; the series to that order within 1e-3.
+  const double Ls = defaultAbsorberLength(20.0, 2.0, g), kh = 2.0 * M_PI * 2.0 / Ls;
+  EXPECT_NEAR(Ls / (20.0 * std::sqrt(g * 2.0)), 1.0 - kh * kh / 6.0, 1e-3);
+  EXPECT_LT(Ls, 20.0 * std::sqrt(g * 2.0));
 }
 
 namespace {
