@@ -1,7 +1,8 @@
 // Dam break of Koshizuka & Oka (1996): column a = 0.146 m wide, 2a high.
 // Reference: surge front Z = z/a against T = t sqrt(2 g/a) measured by
 // Martin & Moyce (1952), Phil. Trans. R. Soc. A 244, 312-324, table in
-// data/reference/dambreak/ (source "ocellaris_table", T <= 3).
+// data/reference/dambreak/ (source "ocellaris_table", T <= 3), at two
+// spacings, and the front speed's convergence to it with refinement.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -98,16 +99,82 @@ void checkDeviations(const std::vector<Deviation>& dev) {
   std::printf("  mean raw deviation %+.1f %%, largest shifted deviation %.1f %%\n", 100.0 * mean, 100.0 * worst);
 }
 
+// The runs, each made once per process: the fine test also needs the
+// coarse record (2 s of the fine test's 30 s).
+const FrontHistory& coarseRun() {
+  static const FrontHistory h = runDamBreak("dambreak_ko1996.ini", 3.05);
+  return h;
+}
+const FrontHistory& fineRun() {
+  static const FrontHistory h = runDamBreak("dambreak_ko1996_fine.ini", 3.05);
+  return h;
+}
+
+// Mean speed of the surge front dZ/dT over the tabulated T in [1.19, 3]: the
+// least-squares slope of Z against T, for the experiment (Martin & Moyce's
+// table) and for a run (its Z at the same T, unshifted). A constant time
+// shift such as the release delay above leaves a front moving at constant
+// speed unchanged, so this compares the run with the experiment without
+// the gate correction. From T = 1.19 the measured front has left its
+// acceleration phase (between successive tabulated points its speed is
+// 0.3-0.6 before T = 1.19, 1.0-1.8 after, the scatter the table's). Both must stay below Ritter's inviscid dam-break front
+// speed 2 sqrt(g H), H = 2a, which is dZ/dT = 2 in these units.
+struct FrontSpeeds {
+  double experiment, run;
+};
+FrontSpeeds frontSpeeds(const FrontHistory& h) {
+  const auto ref = validation::referenceTable(validation::referencePath("dambreak/martin_moyce1952_surge_front_n2eq2.csv"),
+                                           "ocellaris_table");
+  std::vector<double> T, Ze, Zr;
+  for (const auto& [t, z] : ref)
+    if (t >= 1.19 - 1e-9 && t <= 3.0) T.push_back(t), Ze.push_back(z), Zr.push_back(h.interpolate(t));
+  auto slope = [&](const std::vector<double>& y) {
+    double mt = 0.0, my = 0.0;
+    for (std::size_t k = 0; k < T.size(); ++k) mt += T[k] / double(T.size()), my += y[k] / double(T.size());
+    double sty = 0.0, stt = 0.0;
+    for (std::size_t k = 0; k < T.size(); ++k) sty += (T[k] - mt) * (y[k] - my), stt += (T[k] - mt) * (T[k] - mt);
+    return sty / stt;
+  };
+  EXPECT_GE(T.size(), 9u);  // T = 1.19 ... 2.98 in the table
+  return {slope(Ze), slope(Zr)};
+}
+
 }  // namespace
 
 TEST(DamBreakValidation, SurgeFrontCoarseAgainstMartinMoyce) {
   // l0 = a/20. Measured: raw largest +15.0 % (T = 1.19), mean +9.2 %;
   // shifted by 0.175: largest 8.5 % (T = 0.41), 3.4 % or less from T = 0.84 on.
-  checkDeviations(deviations(runDamBreak("dambreak_ko1996.ini", 3.05), "l0=a/20"));
+  checkDeviations(deviations(coarseRun(), "l0=a/20"));
 }
 
 TEST(DamBreakValidation, SurgeFrontFineAgainstMartinMoyce) {
   // l0 = a/40. Measured: raw largest +19.1 % (T = 1.19), mean +11.0 %;
   // shifted by 0.175: largest 7.6 % (T = 0.41), 7.0 % or less from T = 0.84 on.
-  checkDeviations(deviations(runDamBreak("dambreak_ko1996_fine.ini", 3.05), "l0=a/40"));
+  checkDeviations(deviations(fineRun(), "l0=a/40"));
+}
+
+// Convergence with refinement, on the front speed (see frontSpeeds). Point
+// by point the finer run is not closer to the experiment everywhere (its
+// front is ahead earlier: 7.0 % against 3.4 % at T = 1.19 after the gate
+// shift), but that difference between the runs is a time offset set in the
+// first instants of the collapse, where the gate's opening dominates the
+// experiment; the speed of the front afterwards must converge. Measured
+// (experiment 1.2614): l0 = a/20 1.3087 (+3.7 %), l0 = a/40 1.2624 (+0.08 %),
+// with the window starting anywhere from T = 1.19 to 1.63: +3.7..+4.7 % and
+// -0.1..+0.1 %. Required: the finer run closer in speed to the experiment
+// than the coarser, the fine run within 1.5 % (the table's digitisation,
+// 0.01-0.02 in T, moves a slope fitted over a 1.8-long window by about 1 %)
+// and the coarse within 6 % (measured 3.7 %; 4.7 % with the window's other
+// starts; and margin), both below Ritter's 2.
+TEST(DamBreakValidation, SurgeFrontSpeedConvergesToMartinMoyce) {
+  const FrontSpeeds c = frontSpeeds(coarseRun()), f = frontSpeeds(fineRun());
+  const double ec = c.run / c.experiment - 1.0, ef = f.run / f.experiment - 1.0;
+  std::printf("  front speed dZ/dT over T in [1.19, 3]: experiment %.4f, l0=a/20 %.4f (%+.2f %%), l0=a/40 %.4f "
+              "(%+.2f %%)\n",
+              c.experiment, c.run, 100.0 * ec, f.run, 100.0 * ef);
+  EXPECT_LT(std::abs(ef), std::abs(ec)) << "the finer run is not closer to the experiment's front speed";
+  EXPECT_LT(std::abs(ef), 0.015);
+  EXPECT_LT(std::abs(ec), 0.06);
+  EXPECT_LT(c.run, 2.0);
+  EXPECT_LT(f.run, 2.0);
 }
