@@ -8,13 +8,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "app/scene.hpp"
 #include "bodies/body_options.hpp"
+#include "bodies/body_series.hpp"
 #include "bodies/equation_of_motion.hpp"
 #include "bodies/hull_pressure.hpp"
 #include "bodies/passive_solid.hpp"
@@ -24,6 +28,7 @@
 #include "bodies/rigid_projection.hpp"
 #include "bodies/wall_contact.hpp"
 #include "core/operators.hpp"
+#include "core/simulation.hpp"
 #include "integrators/registry.hpp"
 
 namespace mb = mps2d::bodies;
@@ -983,8 +988,82 @@ TEST_P(EveryModel, HoldPicksHingeOrMoorings) {
 
 // --------------------------------------------------------------- registry
 
-TEST(Registry, ModelNames) {
-  EXPECT_EQ(mb::bodyModelNames(), (std::vector<std::string>{"passive_solid", "equation_of_motion"}));
+/// Still water (data/still_water.ini: the 0.7 m tank, 0.3 m deep, l0 =
+/// 0.01 m) with the barge of seed section 3.1 as a body of model `model`.
+std::string stillWaterWithBarge(const std::string& model) {
+  std::ifstream in(std::string(MPS2D_SOURCE_DIR) + "/data/still_water.ini");
+  std::stringstream text;
+  text << in.rdbuf() << "\n[body.barge]\nmodel = " << model
+       << "\nx = 0.35\ny = 0.30\nwidth = 0.3\nheight = 0.1\ndensity = 500\n";
+  return text.str();
+}
+
+/// Builds `scene` as the program does and makes one fluid step; returns the
+/// model of its only body.
+std::string buildAndStepOnce(const std::string& scene) {
+  auto d = mps2d::parseScene(scene, "still_water.ini + barge");
+  auto b = mps2d::buildScene(d);
+  mps2d::Simulation& sim = *b.sim;
+  EXPECT_EQ(sim.bodies().size(), 1u);
+  if (sim.bodies().size() != 1) return "";
+  const auto& body = *sim.bodies().front();
+  EXPECT_GT(sim.particles().count(mps2d::Kind::Body), 0u);
+  sim.step();
+  EXPECT_EQ(sim.stepCount(), 1);
+  EXPECT_GT(sim.time(), 0.0);
+  // Still water, a body at its equilibrium draft, one step: it has barely moved.
+  const auto& st = body.state();
+  EXPECT_TRUE(std::isfinite(st.centre.x()) && std::isfinite(st.centre.y()) && std::isfinite(st.angle));
+  EXPECT_LT((st.centre - Vec2(0.35, 0.30)).norm(), 0.1 * kL0) << body.model();
+  std::vector<double> row;
+  body.appendSeries(row);
+  EXPECT_EQ(row.size(), body.seriesColumns().size()) << body.model();
+  return body.model();
+}
+
+// Every name the registry lists is a value of body.NAME.model that a scene
+// accepts, builds and steps, and the body built is of that model; the names
+// are unique and not empty (the parser picks the model by name).
+TEST(Registry, EveryListedModelBuildsFromASceneAndSteps) {
+  const auto names = mb::bodyModelNames();
+  ASSERT_FALSE(names.empty());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_FALSE(names[i].empty());
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(names[i], names[j]) << "listed twice";
+  }
+  for (const auto& m : names) {
+    SCOPED_TRACE(m);
+    EXPECT_EQ(buildAndStepOnce(stillWaterWithBarge(m)), m);
+  }
+}
+
+// A scene naming a model the registry does not have is refused with an
+// InputError that names the key and value and lists every registered name.
+TEST(Registry, UnknownModelInASceneListsEveryRegisteredName) {
+  try {
+    mps2d::parseScene(stillWaterWithBarge("floaty"), "scene.ini");
+    FAIL() << "no error for model = floaty";
+  } catch (const mps2d::InputError& e) {
+    const std::string m = e.what();
+    std::cout << "[message] " << m << "\n";
+    EXPECT_NE(m.find("scene.ini"), std::string::npos) << m;
+    EXPECT_NE(m.find("body.barge.model"), std::string::npos) << m;
+    EXPECT_NE(m.find("floaty"), std::string::npos) << m;
+    for (const auto& name : mb::bodyModelNames()) EXPECT_NE(m.find(name), std::string::npos) << name << ": " << m;
+  }
+}
+
+// registerBodyModel refuses an entry it could not use, and a refused entry
+// leaves the list as it was (README "Adding a body model": a name taken
+// twice throws std::invalid_argument).
+TEST(Registry, RegisterRefusesEmptyDuplicateOrUnbuildableModels) {
+  const auto before = mb::bodyModelNames();
+  auto build = [](const std::string&, const std::string&, const mb::BodySpec&, mb::RigidBody,
+                  mb::BodyBuildContext&) -> std::unique_ptr<mps2d::FloatingBody> { return nullptr; };
+  EXPECT_THROW(mb::registerBodyModel({"", {}, {}, build}), std::invalid_argument);
+  EXPECT_THROW(mb::registerBodyModel({"no_factory", {}, {}, {}}), std::invalid_argument);
+  for (const auto& m : before) EXPECT_THROW(mb::registerBodyModel({m, {}, {}, build}), std::invalid_argument) << m;
+  EXPECT_EQ(mb::bodyModelNames(), before);
 }
 
 TEST(Registry, UnknownModelListsValidNames) {
@@ -1276,6 +1355,93 @@ TEST_P(EveryModel, ThrownAgainstTheWallBouncesWithoutGainingEnergy) {
 // An integrator key is only valid where the model has an integrator.
 TEST(Registry, PassiveSolidHasNoIntegratorKeys) {
   EXPECT_THROW(parseBody(barge("passive_solid", "integrator.scheme = rk4\n")), po::unknown_option);
+}
+
+/// A body that stays where it was put (the example model of
+/// docs/extending.md, reduced): its particles rebuilt from the reference
+/// shape at its initial state each step.
+class HeldBody final : public mps2d::FloatingBody {
+ public:
+  HeldBody(std::string name, mb::RigidBody body) : name_(std::move(name)), body_(std::move(body)) {}
+  const std::string& name() const override { return name_; }
+  std::string model() const override { return "held_in_test"; }
+  void beginStep(double) override { body_.newStep(); }
+  void endStep(mps2d::BodyStepContext& ctx) override { body_.place(ctx.particles, ctx.dt); }
+  const mps2d::RigidState& state() const override { return body_.state(); }
+  std::vector<std::string> seriesColumns() const override { return mb::rigidSeriesColumns(mb::Restraints{}, false); }
+  void appendSeries(std::vector<double>& row) const override {
+    mb::appendRigidSeries(row, body_.state(), mb::Load{}, mb::Restraints{}, std::nullopt);
+  }
+  void saveState(std::vector<double>& out) const override { body_.saveState(out); }
+  void restoreState(const std::vector<double>& in) override {
+    std::size_t at = 0;
+    body_.restoreState(in, at);
+  }
+
+ private:
+  std::string name_;
+  mb::RigidBody body_;
+};
+
+// A model registered with registerBodyModel is listed after the built-in
+// ones, its own key is declared and validated for its bodies only, a scene
+// naming it builds and steps it, an unknown model's message names it, and
+// it cannot be registered twice. This changes the registry for the rest of
+// the process, so it is the file's last test (ctest runs each test in a
+// process of its own).
+TEST(Registry, RegisteredModelIsListedParsedBuiltAndStepped) {
+  const auto before = mb::bodyModelNames();
+  int validated = 0, built = 0;
+  mb::BodyModel m;
+  m.name = "held_in_test";
+  m.declare = [](po::options_description& d, const std::string& prefix) {
+    mps2d::addOption<double>(d, prefix, "hold_strength", 1.0, "", "a key of this model only");
+  };
+  m.validate = [&validated](const po::variables_map& vm, const mps2d::OptionSource& src, const std::string& prefix,
+                            double) {
+    ++validated;
+    mps2d::getInRange<double>(vm, src, prefix, "hold_strength", 0.0, 10.0);
+  };
+  m.build = [&built](const std::string& name, const std::string&, const mb::BodySpec&, mb::RigidBody body,
+                     mb::BodyBuildContext& ctx) -> std::unique_ptr<mps2d::FloatingBody> {
+    ++built;
+    const double rho = ctx.fluid_density;
+    mb::addBodyParticles(body, ctx, [&body, rho](std::size_t k) {
+      return std::pair{body.layer(k) == 0 ? mps2d::Role::Boundary : mps2d::Role::Dummy, rho};
+    });
+    mb::pairDummiesWithRing(body, ctx.particles);
+    return std::make_unique<HeldBody>(name, std::move(body));
+  };
+  mb::registerBodyModel(m);
+
+  auto expected = before;
+  expected.push_back("held_in_test");
+  EXPECT_EQ(mb::bodyModelNames(), expected);
+  EXPECT_THROW(mb::registerBodyModel(m), std::invalid_argument);
+  EXPECT_EQ(mb::bodyModelNames(), expected);
+
+  EXPECT_EQ(buildAndStepOnce(stillWaterWithBarge("held_in_test") + "hold_strength = 2\n"), "held_in_test");
+  EXPECT_GE(validated, 1);
+  EXPECT_EQ(built, 1);
+  // Its own key is checked by its validate, and belongs to it alone.
+  EXPECT_THROW(mps2d::parseScene(stillWaterWithBarge("held_in_test") + "hold_strength = 20\n", "s.ini"),
+               mps2d::InputError);
+  try {
+    mps2d::parseScene(stillWaterWithBarge("passive_solid") + "hold_strength = 2\n", "s.ini");
+    ADD_FAILURE() << "a passive_solid body accepted held_in_test's key";
+  } catch (const mps2d::InputError& e) {
+    const std::string msg = e.what();
+    std::cout << "[message] " << msg << "\n";
+    EXPECT_NE(msg.find("body.barge.hold_strength"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("held_in_test"), std::string::npos) << msg;  // the model that has the key
+  }
+  // The unknown-model message now lists it too.
+  try {
+    mps2d::parseScene(stillWaterWithBarge("floaty"), "s.ini");
+    ADD_FAILURE() << "no error for model = floaty";
+  } catch (const mps2d::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("held_in_test"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
