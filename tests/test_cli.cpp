@@ -18,11 +18,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "app/scene.hpp"
+#include "bodies/registry.hpp"
+#include "config/options.hpp"
 #include "h5_support.hpp"
 #include "test_support.hpp"
 
@@ -126,12 +131,196 @@ TEST_F(CliTest, UnknownCommandExitsTwo) {
   EXPECT_TRUE(has(r.err, "frobnicate")) << r.err;
 }
 
+namespace {
+
+/// One key of the `mps2d options` listing.
+struct ListedKey {
+  std::string default_text;  ///< what follows "key = "
+  std::string description;   ///< its description lines, joined by spaces
+};
+/// The listing's groups, by title ("[tank.NAME]", "[body.NAME] with model =
+/// passive_solid", the global one first), each key by name. The format
+/// (scripts/options_reference.py reads the same): a preamble up to the first
+/// blank line, then per group a title at the margin, per key "  key =
+/// default" and its description indented by six spaces.
+std::map<std::string, std::map<std::string, ListedKey>> parseListing(const std::string& text) {
+  std::map<std::string, std::map<std::string, ListedKey>> groups;
+  std::istringstream in(text);
+  std::string line, title;
+  ListedKey* last = nullptr;
+  while (std::getline(in, line) && !line.empty()) {
+  }
+  while (std::getline(in, line)) {
+    if (line.empty()) {
+      title.clear(), last = nullptr;
+    } else if (line.rfind("      ", 0) == 0) {
+      if (last) last->description += (last->description.empty() ? "" : " ") + line.substr(6);
+    } else if (line.rfind("  ", 0) == 0) {
+      const auto eq = line.find(" = ");
+      if (title.empty() || eq == std::string::npos) {
+        ADD_FAILURE() << "not understood: " << line;
+        continue;
+      }
+      auto& g = groups[title];
+      const std::string key = line.substr(2, eq - 2);
+      EXPECT_EQ(g.count(key), 0u) << key << " listed twice in " << title;
+      last = &g[key];
+      last->default_text = line.substr(eq + 3);
+    } else {
+      title = line;
+    }
+  }
+  return groups;
+}
+
+/// Where a parsed key is listed: the group (for a body, that of its
+/// model), the key with the instance name replaced by NAME, and the key's
+/// section ("tank.main"; empty for the global keys).
+struct ListingPlace {
+  std::string title, key, section;
+};
+ListingPlace listingPlace(const boost::program_options::variables_map& vm, const std::string& key) {
+  static const std::set<std::string> kinds{"tank", "block", "water", "wavemaker", "absorber", "gauge", "probe", "body"};
+  const auto dot = key.find('.');
+  const std::string kind = key.substr(0, dot);
+  if (!kinds.count(kind)) return {"[domain] [fluid] [solver] [time] [health] [output] [checks]", key, ""};
+  const auto dot2 = key.find('.', dot + 1);
+  const std::string section = key.substr(0, dot2);
+  std::string title = "[" + kind + ".NAME]";
+  if (kind == "body") title += " with model = " + vm[section + ".model"].as<std::string>();
+  return {title, kind + ".NAME" + key.substr(dot2), section};
+}
+
+/// Whether the listed default text stands for the parser's value `v`
+/// ("(not set)": an empty value, e.g. no springs).
+bool sameDefault(const std::string& listed, const boost::any& v) {
+  if (listed == "(not set)") return mps2d::optionValueText(v).empty();
+  try {
+    if (const double* d = boost::any_cast<double>(&v)) {
+      const double x = std::stod(listed);
+      return x == *d || std::abs(x - *d) <= 1e-12 * std::abs(*d);
+    }
+    if (const bool* b = boost::any_cast<bool>(&v)) return listed == (*b ? "1" : "0") || listed == (*b ? "true" : "false");
+  } catch (const std::exception&) {
+    return false;
+  }
+  return listed == mps2d::optionValueText(v);
+}
+
+}  // namespace
+
+// Every key a scene may have is listed by `mps2d options` with its default
+// and unit, and every listed key is one the scene parser accepts. The
+// parser's side is what parseScene/readScene put into the scene's variables
+// after reading scenes that have a section of every kind and a body of
+// every registered model, each with only the keys it needs, so that every
+// other key keeps its default. Per section the parsed keys and the listed group must be
+// the same set; a key the scene left unset must have the listed default;
+// and keys of a physical quantity must carry its SI unit (or the scene's
+// declared one: deg for an angle).
 TEST_F(CliTest, OptionsListsEveryKey) {
   const auto r = run("options");
-  EXPECT_EQ(r.code, 0) << r.err;
-  for (const char* k : {"solver.kernel", "solver.cg_max_iterations", "domain.l0", "time.end_time", "output.stem",
-                        "tank.NAME.width", "water.NAME.height"})
-    EXPECT_TRUE(has(r.out, k)) << k << " not in\n" << r.out;
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto listing = parseListing(r.out);
+  ASSERT_FALSE(listing.empty()) << r.out;
+
+  std::vector<mps2d::SceneDescription> scenes;
+  // A body's hinge keys have no default (no hinge unless both are given):
+  // the second scene per model gives them.
+  for (const auto& m : mps2d::bodies::bodyModelNames())
+    for (const std::string hinge : {"", "hinge_x = 0.35\nhinge_y = 0.3\n"})
+      scenes.push_back(mps2d::parseScene("[domain]\nl0 = 0.01\n[time]\nend_time = 0.1\n"
+                                         "[tank.main]\nwidth = 0.7\nheight = 0.5\n"
+                                         "[water.w]\nx = 0\ny = 0\nwidth = 0.7\nheight = 0.3\n"
+                                         "[block.b]\nx = 0.3\ny = 0.4\nwidth = 0.1\nheight = 0.05\n"
+                                         "[body.f]\nmodel = " + m +
+                                             "\nx = 0.35\ny = 0.3\nwidth = 0.3\nheight = 0.1\ndensity = 500\n" + hinge,
+                                         "minimal_" + m + (hinge.empty() ? "" : "_hinged") + ".ini"));
+  // Flumes with the fewest keys (data/flume.ini's layout at l0 = 0.04 m):
+  // a wavemaker given its stroke (no depth then) beside an absorber given
+  // its length, and one given its wave height and depth beside an absorber
+  // that takes one wavelength of that wave; gauges and a probe as shipped.
+  const std::string flume = "[domain]\nl0 = 0.04\n[time]\nend_time = 0.1\n"
+                            "[tank.main]\nx = -0.4\nwidth = 12.4\nheight = 1.4\n"
+                            "[water.flume]\nx = 0\ny = 0\nwidth = 12.0\nheight = 0.8\n"
+                            "[gauge.g5]\nx = 5.0\n[probe.bed5]\nx = 5.0\ny = 0.0\n"
+                            "[wavemaker.paddle]\nx = -0.16\nwidth = 0.16\nheight = 1.32\nperiod = 1.285\n";
+  scenes.push_back(mps2d::parseScene(flume + "stroke = 0.1\n[absorber.end]\nx_end = 12.0\nlength = 2.5\n", "flume_a.ini"));
+  scenes.push_back(mps2d::parseScene(flume + "wave_height = 0.1\ndepth = 0.8\n[absorber.end]\nx_end = 12.0\n",
+                                     "flume_b.ini"));
+
+  std::map<std::string, std::set<std::string>> parsed;  // group -> keys, over every scene
+  std::set<std::string> default_checked;
+  for (const auto& d : scenes) {
+    SCOPED_TRACE(d.path);
+    std::map<std::pair<std::string, std::string>, std::set<std::string>> sections;  // (group, section) -> keys
+    for (const auto& [key, value] : d.vm) {
+      const auto [title, listed, section] = listingPlace(d.vm, key);
+      sections[{title, section}].insert(listed);
+      parsed[title].insert(listed);
+      const auto g = listing.find(title);
+      if (g == listing.end() || !g->second.count(listed)) {
+        ADD_FAILURE() << key << " (a parsed key) is not listed under " << title;
+        continue;
+      }
+      if (value.defaulted()) {
+        EXPECT_TRUE(sameDefault(g->second.at(listed).default_text, value.value()))
+            << key << ": listed default '" << g->second.at(listed).default_text << "', parsed "
+            << mps2d::optionValueText(value.value());
+        default_checked.insert(title + " " + listed);
+      }
+    }
+    // Each section has every key of its group (declared with a default or given).
+    for (const auto& [where, keys] : sections) {
+      const auto g = listing.find(where.first);
+      if (g == listing.end()) continue;
+      for (const auto& [k, e] : g->second) {
+        if (e.default_text == "(not set)") continue;  // a key without a default is in the variables only when given
+        EXPECT_TRUE(keys.count(k)) << k << " is listed but not a key of "
+                                   << (where.second.empty() ? "the scene" : where.second);
+      }
+    }
+  }
+  // Every listed group was parsed (a section of each kind, a body of each
+  // model), and every listed key with a default was seen at that default.
+  // (A key without a default, "(not set)", was compared where it is empty.)
+  std::size_t listed_keys = 0;
+  for (const auto& [title, group] : listing) {
+    EXPECT_TRUE(parsed.count(title)) << "no scene has a section of " << title;
+    for (const auto& [k, e] : group) {
+      ++listed_keys;
+      EXPECT_TRUE(parsed[title].count(k)) << k << " (" << title << ") is listed but no scene parsed it";
+      if (e.default_text == "(required)" || e.default_text == "(not set)") continue;
+      EXPECT_TRUE(default_checked.count(title + " " + k)) << k << " (" << title << ") was never left at its default";
+    }
+  }
+  std::printf("  %zu listed keys in %zu groups; %zu key defaults compared with the parser's\n", listed_keys,
+              listing.size(), default_checked.size());
+  EXPECT_GE(listing.size(), 10u);  // global, 7 instance kinds, 2 body models
+
+  // Units: a key that names a physical quantity carries its unit as the
+  // description's last bracket (config/options.hpp describe()).
+  const std::map<std::string, std::string> unit_of{
+      {"x", "m"}, {"y", "m"}, {"width", "m"}, {"height", "m"}, {"l0", "m"}, {"depth", "m"}, {"length", "m"},
+      {"x_end", "m"}, {"datum", "m"}, {"wave_height", "m"}, {"stroke", "m"}, {"amplitude", "m"},
+      {"hinge_x", "m"}, {"hinge_y", "m"}, {"escape_margin", "m"}, {"period", "s"}, {"end_time", "s"},
+      {"dt", "s"}, {"dt_min", "s"}, {"snapshot_interval", "s"}, {"checkpoint_interval", "s"},
+      {"checkpoint_wall_interval", "s"}, {"max_substep", "s"}, {"acceleration_filter", "s"},
+      {"force_filter", "s"}, {"density", "kg/m^3"}, {"viscosity", "m^2/s"}, {"gravity_x", "m/s^2"},
+      {"gravity_y", "m/s^2"}, {"vx", "m/s"}, {"vy", "m/s"}, {"omega", "rad/s"}, {"angle", "deg"},
+      {"sigma_max", "1/s"}, {"compressibility", "1/Pa"}};
+  std::size_t unit_checked = 0;
+  for (const auto& [title, group] : listing)
+    for (const auto& [k, e] : group) {
+      const auto u = unit_of.find(k.substr(k.rfind('.') + 1));
+      if (u == unit_of.end()) continue;
+      ++unit_checked;
+      const std::string tail = " [" + u->second + "]";
+      EXPECT_TRUE(e.description.size() >= tail.size() &&
+                  e.description.compare(e.description.size() - tail.size(), tail.size(), tail) == 0)
+          << k << " (" << title << "): expected unit " << u->second << ", description: " << e.description;
+    }
+  std::printf("  %zu keys' units checked\n", unit_checked);
 }
 
 TEST_F(CliTest, BadKeyExitsTwoNamesFileKeyValueAndWritesNothing) {
