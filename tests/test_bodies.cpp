@@ -3,7 +3,8 @@
 // signs, rigid placement, mass and inertia, the hull pressure integral of
 // the equation of motion (eqs 16-17) in a hydrostatic field set by hand,
 // restraints and constraints against closed-form periods, and the
-// registry's error messages. Tolerances are stated next to each check with
+// registry: every listed model builds from a scene and steps, a model
+// registered from outside joins them, and its error messages. Tolerances are stated next to each check with
 // the reason; measured values are printed as "[measured] ...".
 #include <gtest/gtest.h>
 
