@@ -1373,11 +1373,8 @@ class HeldBody final : public mps2d::FloatingBody {
   void appendSeries(std::vector<double>& row) const override {
     mb::appendRigidSeries(row, body_.state(), mb::Load{}, mb::Restraints{}, std::nullopt);
   }
-  void saveState(std::vector<double>& out) const override { body_.saveState(out); }
-  void restoreState(const std::vector<double>& in) override {
-    std::size_t at = 0;
-    body_.restoreState(in, at);
-  }
+  void saveState(mps2d::NamedState& out) const override { body_.saveState(out); }
+  void restoreState(const mps2d::NamedState& in) override { body_.restoreState(in); }
 
  private:
   std::string name_;
