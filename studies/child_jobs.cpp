@@ -8,12 +8,16 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 extern char** environ;
+
+#include "config/options.hpp"  // InputError
 
 namespace mps2d::bench {
 
@@ -102,6 +106,26 @@ bool readKeyValues(const std::filesystem::path& p, KeyValues& kv) {
     if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
   }
   return true;
+}
+
+std::vector<int> parseCaseList(const std::string& list, int count) {
+  std::vector<int> v;
+  if (list.empty()) {
+    for (int k = 0; k < count; ++k) v.push_back(k);
+    return v;
+  }
+  std::stringstream ss(list);
+  for (std::string t; std::getline(ss, t, ',');) {
+    char* e = nullptr;
+    const long k = std::strtol(t.c_str(), &e, 10);
+    if (t.empty() || *e != '\0')
+      throw InputError("<command line>: --cases '" + list + "': '" + t + "' is not a case index");
+    if (k < 0 || k >= count)
+      throw InputError("<command line>: --case " + std::to_string(k) + ": no such case (0 .. " +
+                       std::to_string(count - 1) + "; see --list)");
+    v.push_back(int(k));
+  }
+  return v;
 }
 
 }  // namespace mps2d::bench

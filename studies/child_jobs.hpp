@@ -34,6 +34,11 @@ void runChildren(const std::vector<std::vector<std::string>>& args, const std::v
                  int jobs, const std::function<void(std::size_t, pid_t)>& started,
                  const std::function<void(std::size_t, bool)>& done, const std::atomic<bool>* stop = nullptr);
 
+/// The case indices of `--cases LIST` (comma-separated) among `count` cases;
+/// all of them, in order, when LIST is empty. Throws InputError naming
+/// --cases and the bad entry, or --case K when K is not below `count`.
+std::vector<int> parseCaseList(const std::string& list, int count);
+
 /// The files a parent and its children pass results in: one key=value a line,
 /// a value's newlines written as spaces.
 using KeyValues = std::map<std::string, std::string>;

@@ -1015,23 +1015,6 @@ int convergence(const std::vector<std::string>& dirs, const std::string& outdir)
 
 // ------------------------------------------------------------ --jobs
 
-std::vector<int> parseCases(const std::string& s) {
-  std::vector<int> v;
-  if (s.empty()) {
-    for (int k = 0; k < kCases; ++k) v.push_back(k);
-    return v;
-  }
-  std::stringstream ss(s);
-  for (std::string t; std::getline(ss, t, ',');) {
-    char* e = nullptr;
-    const long k = std::strtol(t.c_str(), &e, 10);
-    if (t.empty() || *e != '\0') throw InputError("<command line>: --cases '" + s + "': '" + t + "' is not a case index");
-    caseOf(int(k));
-    v.push_back(int(k));
-  }
-  return v;
-}
-
 int runJobs(const Options& o, const std::vector<int>& cases, int jobs) {
   if (jobs < 1 || jobs > 1024) throw InputError("<command line>: --jobs " + std::to_string(jobs) + ": must be 1 .. 1024");
   for (int k : cases) checkedWindow(o, caseOf(k), caseScene(o, caseOf(k)));  // every case checked before any runs
@@ -1134,7 +1117,7 @@ int main(int argc, char** argv) {
   try {
     checkSets(o);
     if (vm.count("list")) {
-      for (int k : parseCases(cases)) {
+      for (int k : bench::parseCaseList(cases, kCases)) {
         const Case c = caseOf(k);
         std::printf("%d\ttide=%s\tdepth=%g\tT=%g\tTp=%g\tbody=%s\n", k, c.wave.tide, c.wave.depth, c.wave.period,
                     c.wave.prototype, c.body.c_str());
@@ -1152,8 +1135,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (vm.count("case")) return runCase(o, case_index);
-    if (vm.count("jobs")) return runJobs(o, parseCases(cases), jobs);
-    if (vm.count("reanalyse")) return reanalyse(o, parseCases(cases));
+    if (vm.count("jobs")) return runJobs(o, bench::parseCaseList(cases, kCases), jobs);
+    if (vm.count("reanalyse")) return reanalyse(o, bench::parseCaseList(cases, kCases));
     if (vm.count("convergence")) {
       std::vector<std::string> dirs;
       std::stringstream ss(convergence_dirs);

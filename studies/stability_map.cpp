@@ -613,23 +613,6 @@ int collect(const std::string& outdir) {
   return 0;
 }
 
-std::vector<int> parseCases(const Options& o, const std::string& s) {
-  std::vector<int> v;
-  if (s.empty()) {
-    for (int k = 0; k < int(o.count()); ++k) v.push_back(k);
-    return v;
-  }
-  std::stringstream ss(s);
-  for (std::string t; std::getline(ss, t, ',');) {
-    char* e = nullptr;
-    const long k = std::strtol(t.c_str(), &e, 10);
-    if (t.empty() || *e != '\0') throw InputError("<command line>: --cases '" + s + "': '" + t + "' is not a case index");
-    caseOf(o, int(k));
-    v.push_back(int(k));
-  }
-  return v;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -705,7 +688,7 @@ int main(int argc, char** argv) {
       // The amplitude axis is the tank's A0 (eq 24), or the wave height H
       // in a scene with a wavemaker (caseScene).
       const bool waves = !readScene(o.scene, {}).wavemakers.empty();
-      for (int k : parseCases(o, cases)) {
+      for (int k : bench::parseCaseList(cases, int(o.count()))) {
         const Case c = caseOf(o, k);
         std::printf("%d\tbody=%s\tdensity=%g\t%s=%g\tT=%g\t%s\n", k, c.body.label().c_str(), c.density,
                     waves ? "H" : "A0", c.amplitude, c.period, c.step.label().c_str());
@@ -717,7 +700,7 @@ int main(int argc, char** argv) {
       supervise(o, {caseOf(o, case_index).index}, 1);
       return 0;
     }
-    supervise(o, parseCases(o, cases), jobs);
+    supervise(o, bench::parseCaseList(cases, int(o.count())), jobs);
     return collect(o.out);
   } catch (const InputError& e) {
     std::cerr << "stability_map: bad input: " << e.what() << "\n";
