@@ -207,15 +207,139 @@ Limit findLimit(Case c, double lo, double hi, int bisections, const fs::path& sc
   return L;
 }
 
+/// The command line's choices beyond the base case.
+struct StudyOptions {
+  Case base;
+  std::vector<double> dts;
+  std::vector<std::string> schemes, remedies;
+  std::vector<std::pair<std::string, std::string>> variants;  ///< (model or scheme, remedy)
+  double lo = 0.005, hi = 0.5, ref_ratio = 0.5;
+  int bisections = 4;
+  bool verbose = false, cost_only = false, no_cost = false;
+  std::string scan, out;
+  fs::path scratch;
+};
+
+struct Row {
+  std::string model, scheme, remedy;
+  double dt;
+  Limit limit;
+};
+
+/// The case of variant (s, r) at step dt.
+Case variantCase(const StudyOptions& o, const std::string& s, const std::string& r, double dt) {
+  Case c = o.base;
+  c.dt = dt;
+  c.model = s == "passive_solid" ? s : "equation_of_motion";
+  c.scheme = s, c.remedy = r;
+  return c;
+}
+
+/// --scan: every listed ratio of every variant, one line each.
+int runScan(const StudyOptions& o) {
+  std::printf("%-20s %-9s %8s %8s  %s\n", "integrator", "remedy", "dt s", "ratio", "outcome");
+  for (double dt : o.dts)
+    for (const auto& [s, r] : o.variants)
+      for (const auto& x : splitList(o.scan)) {
+        Case c = variantCase(o, s, r, dt);
+        c.ratio = std::stod(x);
+        const Outcome out = runCase(c, o.scratch);
+        std::printf("%-20s %-9s %8.1e %8.4g  %s (%.1f s wall)\n", s.c_str(), r.c_str(), dt, c.ratio,
+                    out.diverged ? ("DIVERGED " + out.why).c_str() : "stable", out.wall);
+        std::fflush(stdout);
+      }
+  return 0;
+}
+
+/// The limit of every variant at every step, printed as a table.
+std::vector<Row> findLimits(const StudyOptions& o) {
+  std::vector<Row> rows;
+  for (double dt : o.dts)
+    for (const auto& [s, r] : o.variants) {
+      if (o.cost_only) break;
+      const Case c = variantCase(o, s, r, dt);
+      if (o.verbose) std::fprintf(stderr, "%s %s dt = %g\n", s.c_str(), r.c_str(), dt);
+      rows.push_back({c.model, s, r, dt, findLimit(c, o.lo, o.hi, o.bisections, o.scratch, o.verbose)});
+    }
+  const Case& base = o.base;
+  std::printf("\nAdded-mass limit, case %s: a %.2f x %.2f m box in water %.2f m deep, l0 = %g m, %g s per run\n",
+              base.kind.c_str(), kWidth, kHeight, base.depth(), base.l0, base.duration);
+  std::printf("limit = density ratio r = rho_body/rho_water: runs at r <= 'diverged' diverged, at r >= 'stable' "
+              "did not (bracket [%g, %g], %d bisections)\n",
+              o.lo, o.hi, o.bisections);
+  std::printf("%-20s %-9s %8s %10s %10s %5s %8s  %s\n", "integrator", "remedy", "dt s", "diverged", "stable", "runs",
+              "wall s", "why the largest diverged one did");
+  for (const auto& w : rows)
+    std::printf("%-20s %-9s %8.1e %10s %10s %5d %8.1f  %s\n", w.scheme.c_str(), w.remedy.c_str(), w.dt,
+                fmtRatio(w.limit.diverged).c_str(), fmtRatio(w.limit.stable).c_str(), w.limit.runs, w.limit.wall,
+                w.limit.why.c_str());
+  return rows;
+}
+
+/// OUT/limits.csv (written now) and OUT/cost.csv (its header; costComparison
+/// adds the rows).
+void writeLimits(const StudyOptions& o, const std::vector<Row>& rows, std::ofstream& csv, std::ofstream& cost_csv) {
+  fs::create_directories(o.out);
+  csv.open(fs::path(o.out) / "limits.csv");
+  cost_csv.open(fs::path(o.out) / "cost.csv");
+  if (!csv || !cost_csv) throw std::runtime_error("cannot write under " + o.out);
+  csv << "model,integrator,added_mass,dt_s,l0_m,largest_diverged_ratio,smallest_stable_ratio,runs,wall_s,why\n";
+  for (const auto& w : rows)
+    csv << w.model << "," << w.scheme << "," << w.remedy << "," << w.dt << "," << o.base.l0 << ","
+        << w.limit.diverged << "," << w.limit.stable << "," << w.limit.runs << "," << w.limit.wall << ",\""
+        << w.limit.why << "\"\n";
+  cost_csv << "integrator,added_mass,dt_s,ratio,wall_s,wall_off_s,rms_heave_diff_over_off_peak_to_peak,mean_shift_m\n";
+}
+
+/// One remedy against none at the reference ratio: wall times, the RMS heave
+/// difference over the heave's peak-to-peak without it, the mean-height shift.
+void compareCost(const StudyOptions& o, const std::string& s, const std::string& r, double dt, const Outcome& off,
+                 std::ofstream& cost_csv) {
+  Case c = o.base;
+  c.dt = dt, c.ratio = o.ref_ratio, c.scheme = s, c.remedy = r;
+  const Outcome on = runCase(c, o.scratch);
+  if (off.diverged || on.diverged || on.y.size() != off.y.size()) {
+    std::printf("%-20s %-9s %8.1e   (a run diverged: off %s, on %s)\n", s.c_str(), r.c_str(), dt,
+                off.diverged ? off.why.c_str() : "stable", on.diverged ? on.why.c_str() : "stable");
+    return;
+  }
+  double se = 0, m_on = 0, m_off = 0;
+  const std::size_t n = on.y.size(), h = n / 2;
+  for (std::size_t k = 0; k < n; ++k) se += (on.y[k] - off.y[k]) * (on.y[k] - off.y[k]);
+  for (std::size_t k = h; k < n; ++k) m_on += on.y[k] / double(n - h), m_off += off.y[k] / double(n - h);
+  const auto [lo_y, hi_y] = std::minmax_element(off.y.begin(), off.y.end());
+  const double rms = std::sqrt(se / double(n)) / (*hi_y - *lo_y);
+  std::printf("%-20s %-9s %8.1e %9.2f %9.2f %12.3f %12.2e\n", s.c_str(), r.c_str(), dt, on.wall, off.wall, rms,
+              m_on - m_off);
+  if (cost_csv.is_open())
+    cost_csv << s << "," << r << "," << dt << "," << o.ref_ratio << "," << on.wall << "," << off.wall << "," << rms
+             << "," << (m_on - m_off) << "\n";
+}
+
+void costComparison(const StudyOptions& o, std::ofstream& cost_csv) {
+  std::printf("\nCost at r = %g (both stable): wall time, and the heave against the run without the remedy "
+              "(RMS difference / the run's heave peak-to-peak without it; shift of the mean centre height over the second half)\n",
+              o.ref_ratio);
+  std::printf("%-20s %-9s %8s %9s %9s %12s %12s\n", "integrator", "remedy", "dt s", "wall s", "off s", "rms/pp_off",
+              "mean shift m");
+  for (double dt : o.dts)
+    for (const auto& s : o.schemes) {
+      Case c = o.base;
+      c.dt = dt, c.ratio = o.ref_ratio, c.scheme = s, c.remedy = "off";
+      const Outcome off = runCase(c, o.scratch);
+      for (const auto& r : o.remedies)
+        if (r != "off") compareCost(o, s, r, dt, off, cost_csv);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   mps2d::preferPassiveOpenMpWaiting(argv);
-  Case base;
-  std::string dts = "2e-3,1e-3", schemes = "symplectic_euler,rk4,cvode_bdf", remedies = "off,estimate", out;
-  std::string scan;
-  double lo = 0.005, hi = 0.5, ref_ratio = 0.5;
-  int bisections = 4, threads = 1;
+  StudyOptions o;
+  Case& base = o.base;
+  std::string dts = "2e-3,1e-3", schemes = "symplectic_euler,rk4,cvode_bdf", remedies = "off,estimate";
+  int threads = 1;
   po::options_description desc("added_mass_limit: the density ratio below which the body's coupling diverges");
   desc.add_options()("help,h", "this help")("case", po::value(&base.kind), "submerged (default) or floating")(
       "l0", po::value(&base.l0), "particle spacing [m] (0.02 or 0.01)")(
@@ -225,130 +349,42 @@ int main(int argc, char** argv) {
       "dts", po::value(&dts), "fixed time steps [s], comma separated (default 2e-3,1e-3)")(
       "schemes", po::value(&schemes), "integrators (default symplectic_euler,rk4,cvode_bdf)")(
       "remedies", po::value(&remedies), "values of body.box.added_mass (default off,estimate)")(
-      "lo", po::value(&lo), "lowest density ratio tried (default 0.005)")(
-      "hi", po::value(&hi), "highest density ratio tried (default 0.5)")(
-      "bisections", po::value(&bisections), "bisections in log(r) after the bracket (default 4)")(
-      "reference-ratio", po::value(&ref_ratio), "ratio of the cost comparison (default 0.5)")(
+      "lo", po::value(&o.lo), "lowest density ratio tried (default 0.005)")(
+      "hi", po::value(&o.hi), "highest density ratio tried (default 0.5)")(
+      "bisections", po::value(&o.bisections), "bisections in log(r) after the bracket (default 4)")(
+      "reference-ratio", po::value(&o.ref_ratio), "ratio of the cost comparison (default 0.5)")(
       "no-passive", "skip the passive solid")("no-cost", "skip the cost comparison")(
       "cost-only", "only the cost comparison")(
-      "scan", po::value(&scan), "instead of bisecting, run these ratios (comma separated) and print each")(
+      "scan", po::value(&o.scan), "instead of bisecting, run these ratios (comma separated) and print each")(
       "threads", po::value(&threads), "OpenMP threads (default 1)")(
-      "out", po::value(&out), "also write OUT/limits.csv and OUT/cost.csv")("verbose,v", "print every run");
+      "out", po::value(&o.out), "also write OUT/limits.csv and OUT/cost.csv")("verbose,v", "print every run");
   po::variables_map vm;
   if (const auto stop = mps2d::bench::parseOptions("added_mass_limit", argc, argv, desc, vm)) return *stop;
-  const char* bad = !(lo > 0 && hi > lo) || bisections < 0 || bisections > 20 ? "need 0 < lo < hi, 0 <= bisections <= 20"
-                    : base.kind != "submerged" && base.kind != "floating"   ? "--case must be submerged or floating"
-                                                                            : nullptr;
+  const char* bad = !(o.lo > 0 && o.hi > o.lo) || o.bisections < 0 || o.bisections > 20
+                        ? "need 0 < lo < hi, 0 <= bisections <= 20"
+                    : base.kind != "submerged" && base.kind != "floating" ? "--case must be submerged or floating"
+                                                                          : nullptr;
   if (bad) {
     std::cerr << "added_mass_limit: <command line>: " << bad << "\n" << desc;
     return 2;
   }
   omp_set_num_threads(std::max(1, threads));
-  const bool verbose = vm.count("verbose") > 0;
-  const fs::path scratch = fs::temp_directory_path() / ("added_mass_limit_" + std::to_string(::getpid()));
+  o.verbose = vm.count("verbose") > 0;
+  o.cost_only = vm.count("cost-only") > 0;
+  o.no_cost = vm.count("no-cost") > 0;
+  o.scratch = fs::temp_directory_path() / ("added_mass_limit_" + std::to_string(::getpid()));
   return mps2d::bench::exitCodeOf("added_mass_limit", [&]() -> int {
-    std::vector<double> dt_list;
-    for (const auto& s : splitList(dts)) dt_list.push_back(std::stod(s));
-    struct Row {
-      std::string model, scheme, remedy;
-      double dt;
-      Limit limit;
-    };
-    std::vector<Row> rows;
-    std::vector<std::pair<std::string, std::string>> variants;  // (model/scheme, remedy)
-    for (const auto& s : splitList(schemes))
-      for (const auto& r : splitList(remedies)) variants.emplace_back(s, r);
-    if (!vm.count("no-passive")) variants.emplace_back("passive_solid", "-");
-
-    if (!scan.empty()) {
-      std::printf("%-20s %-9s %8s %8s  %s\n", "integrator", "remedy", "dt s", "ratio", "outcome");
-      for (double dt : dt_list)
-        for (const auto& [s, r] : variants)
-          for (const auto& x : splitList(scan)) {
-            Case c = base;
-            c.dt = dt;
-            c.ratio = std::stod(x);
-            c.model = s == "passive_solid" ? s : "equation_of_motion";
-            c.scheme = s, c.remedy = r;
-            const Outcome o = runCase(c, scratch);
-            std::printf("%-20s %-9s %8.1e %8.4g  %s (%.1f s wall)\n", s.c_str(), r.c_str(), dt, c.ratio,
-                        o.diverged ? ("DIVERGED " + o.why).c_str() : "stable", o.wall);
-            std::fflush(stdout);
-          }
-      return 0;
-    }
-
-    for (double dt : dt_list)
-      for (const auto& [s, r] : variants) {
-        if (vm.count("cost-only")) break;
-        Case c = base;
-        c.dt = dt;
-        c.model = s == "passive_solid" ? s : "equation_of_motion";
-        c.scheme = s, c.remedy = r;
-        if (verbose) std::fprintf(stderr, "%s %s dt = %g\n", s.c_str(), r.c_str(), dt);
-        rows.push_back({c.model, s, r, dt, findLimit(c, lo, hi, bisections, scratch, verbose)});
-      }
-
-    std::printf("\nAdded-mass limit, case %s: a %.2f x %.2f m box in water %.2f m deep, l0 = %g m, %g s per run\n",
-                base.kind.c_str(), kWidth, kHeight, base.depth(), base.l0, base.duration);
-    std::printf("limit = density ratio r = rho_body/rho_water: runs at r <= 'diverged' diverged, at r >= 'stable' "
-                "did not (bracket [%g, %g], %d bisections)\n",
-                lo, hi, bisections);
-    std::printf("%-20s %-9s %8s %10s %10s %5s %8s  %s\n", "integrator", "remedy", "dt s", "diverged", "stable", "runs",
-                "wall s", "why the largest diverged one did");
-    for (const auto& w : rows)
-      std::printf("%-20s %-9s %8.1e %10s %10s %5d %8.1f  %s\n", w.scheme.c_str(), w.remedy.c_str(), w.dt,
-                  fmtRatio(w.limit.diverged).c_str(), fmtRatio(w.limit.stable).c_str(), w.limit.runs, w.limit.wall,
-                  w.limit.why.c_str());
-
+    for (const auto& s : splitList(dts)) o.dts.push_back(std::stod(s));
+    o.schemes = splitList(schemes);
+    o.remedies = splitList(remedies);
+    for (const auto& s : o.schemes)
+      for (const auto& r : o.remedies) o.variants.emplace_back(s, r);
+    if (!vm.count("no-passive")) o.variants.emplace_back("passive_solid", "-");
+    if (!o.scan.empty()) return runScan(o);
+    const std::vector<Row> rows = findLimits(o);
     std::ofstream csv, cost_csv;
-    if (!out.empty()) {
-      fs::create_directories(out);
-      csv.open(fs::path(out) / "limits.csv");
-      cost_csv.open(fs::path(out) / "cost.csv");
-      if (!csv || !cost_csv) throw std::runtime_error("cannot write under " + out);
-      csv << "model,integrator,added_mass,dt_s,l0_m,largest_diverged_ratio,smallest_stable_ratio,runs,wall_s,why\n";
-      for (const auto& w : rows)
-        csv << w.model << "," << w.scheme << "," << w.remedy << "," << w.dt << "," << base.l0 << ","
-            << w.limit.diverged << "," << w.limit.stable << "," << w.limit.runs << "," << w.limit.wall << ",\""
-            << w.limit.why << "\"\n";
-      cost_csv << "integrator,added_mass,dt_s,ratio,wall_s,wall_off_s,rms_heave_diff_over_off_peak_to_peak,mean_shift_m\n";
-    }
-
-    if (!vm.count("no-cost")) {
-      std::printf("\nCost at r = %g (both stable): wall time, and the heave against the run without the remedy "
-                  "(RMS difference / the run's heave peak-to-peak without it; shift of the mean centre height over the second half)\n",
-                  ref_ratio);
-      std::printf("%-20s %-9s %8s %9s %9s %12s %12s\n", "integrator", "remedy", "dt s", "wall s", "off s",
-                  "rms/pp_off", "mean shift m");
-      for (double dt : dt_list)
-        for (const auto& s : splitList(schemes)) {
-          Case c = base;
-          c.dt = dt, c.ratio = ref_ratio, c.scheme = s, c.remedy = "off";
-          const Outcome off = runCase(c, scratch);
-          for (const auto& r : splitList(remedies)) {
-            if (r == "off") continue;
-            c.remedy = r;
-            const Outcome on = runCase(c, scratch);
-            if (off.diverged || on.diverged || on.y.size() != off.y.size()) {
-              std::printf("%-20s %-9s %8.1e   (a run diverged: off %s, on %s)\n", s.c_str(), r.c_str(), dt,
-                          off.diverged ? off.why.c_str() : "stable", on.diverged ? on.why.c_str() : "stable");
-              continue;
-            }
-            double se = 0, m_on = 0, m_off = 0;
-            const std::size_t n = on.y.size(), h = n / 2;
-            for (std::size_t k = 0; k < n; ++k) se += (on.y[k] - off.y[k]) * (on.y[k] - off.y[k]);
-            for (std::size_t k = h; k < n; ++k) m_on += on.y[k] / double(n - h), m_off += off.y[k] / double(n - h);
-                  const auto [lo_y, hi_y] = std::minmax_element(off.y.begin(), off.y.end());
-            const double rms = std::sqrt(se / double(n)) / (*hi_y - *lo_y);
-            std::printf("%-20s %-9s %8.1e %9.2f %9.2f %12.3f %12.2e\n", s.c_str(), r.c_str(), dt, on.wall, off.wall,
-                        rms, m_on - m_off);
-            if (cost_csv.is_open())
-              cost_csv << s << "," << r << "," << dt << "," << ref_ratio << "," << on.wall << "," << off.wall << ","
-                       << rms << "," << (m_on - m_off) << "\n";
-          }
-        }
-    }
+    if (!o.out.empty()) writeLimits(o, rows, csv, cost_csv);
+    if (!o.no_cost) costComparison(o, cost_csv);
     return 0;
   });
 }
