@@ -130,6 +130,81 @@ double rms(const std::vector<double>& a, const std::vector<double>& ref) {
   return std::sqrt(s / double(a.size()));
 }
 
+/// The integrator settings compared (a few with `quick`): RMS error against
+/// the reference, rk4 with its default refusing the stiff tendons first.
+std::vector<Setting> comparedSettings(bool quick) {
+  std::vector<Setting> settings;
+  settings.push_back({"rk4", "rk4_default_fail", {}});  // the refusal, for the record
+  for (const char* h : quick ? std::vector<const char*>{"1e-3"} : std::vector<const char*>{"1e-3", "8e-6", "4e-6"})
+    settings.push_back({"rk4", std::string("rk4_auto_h") + h, {std::string("max_substep=") + h, "stiffness_check=substep"}});
+  for (const char* h : quick ? std::vector<const char*>{"1e-3"}
+                             : std::vector<const char*>{"1e-3", "1e-5", "4e-6", "2e-6"})
+    settings.push_back({"symplectic_euler", std::string("symplectic_euler_auto_h") + h,
+                        {std::string("max_substep=") + h, "stiffness_check=substep"}});
+  for (const char* tol : quick ? std::vector<const char*>{"1e-6"}
+                               : std::vector<const char*>{"1e-3", "1e-4", "1e-5", "1e-6", "1e-8"})
+    for (const char* reuse : {"false", "true"}) {
+      const double rtol = std::stod(tol);
+      char atol[32];
+      std::snprintf(atol, sizeof atol, "%.0e", rtol * 1e-3);
+      settings.push_back({"cvode_bdf", std::string("cvode_bdf_rtol") + tol + (reuse[0] == 't' ? "_reuse" : ""),
+                          {std::string("rtol=") + tol, std::string("atol=") + atol, std::string("reuse_step=") + reuse}});
+    }
+  if (!quick)
+    for (const char* reuse : {"false", "true"})
+      settings.push_back({"cvode_adams", std::string("cvode_adams_rtol1e-6") + (reuse[0] == 't' ? "_reuse" : ""),
+                          {"rtol=1e-6", "atol=1e-9", std::string("reuse_step=") + reuse}});
+  return settings;
+}
+
+/// The table (stdout and OUT/stiff_mooring.csv) of every setting against the
+/// reference, in the coupled run and in the ODE replay under the reference's
+/// loads.
+void writeTable(const std::string& scene, const std::string& out, double duration, const Setting& reference,
+                const Result& ref, const std::vector<Result>& results) {
+  std::ofstream csv(out + "/stiff_mooring.csv");
+  if (!csv) throw std::runtime_error("cannot write " + out + "/stiff_mooring.csv");
+  csv << "setting,scheme,completed,fluid_steps,wall_s,steps,rhs_evals,jacobian_evals,steps_per_fluid_step,"
+         "rms_heave_m,rms_sway_m,rms_roll_rad,replay_wall_s,replay_steps,replay_rhs_evals,replay_rms_heave_m,"
+         "replay_rms_sway_m,replay_rms_roll_rad\n";
+  std::printf("\nStiff tendons (%s), %.2f s, error = RMS against %s\n", scene.c_str(), duration,
+              reference.label.c_str());
+  std::printf("%-30s %6s %7s %9s %10s %6s | %9s %9s %9s | %8s %9s %9s %9s\n", "setting", "fluid", "wall s", "steps",
+              "rhs evals", "st/dt", "heave m", "sway m", "roll rad", "ODE s", "heave m", "sway m", "roll rad");
+  std::printf("%-30s %6s %7s %9s %10s %6s | %29s | %37s\n", "", "steps", "", "", "", "", "coupled run",
+              "ODE replay under the reference loads");
+  for (const auto& r : results) {
+    const double eh = r.completed ? rms(r.coupled.y, ref.coupled.y) : NAN;
+    const double es = r.completed ? rms(r.coupled.x, ref.coupled.x) : NAN;
+    const double er = r.completed ? rms(r.coupled.theta, ref.coupled.theta) : NAN;
+    const double ph = rms(r.replay.y, ref.replay.y), ps = rms(r.replay.x, ref.replay.x),
+                 pr = rms(r.replay.theta, ref.replay.theta);
+    const double per_step = r.fluid_steps > 0 ? double(r.stats.steps) / double(r.fluid_steps) : NAN;
+    if (!r.completed) {
+      std::printf("%-30s FAILED at step %ld: %.110s...\n", r.setting.label.c_str(), r.fluid_steps + 1,
+                  r.failure.c_str());
+    } else {
+      std::printf("%-30s %6ld %7.2f %9ld %10ld %6.1f | %9.2e %9.2e %9.2e | %8.4f %9.2e %9.2e %9.2e\n",
+                  r.setting.label.c_str(), r.fluid_steps, r.wall, r.stats.steps, r.stats.rhs_evals, per_step, eh,
+                  es, er, r.replay_wall, ph, ps, pr);
+    }
+    csv << r.setting.label << "," << r.setting.scheme << "," << r.completed << "," << r.fluid_steps << "," << r.wall
+        << "," << r.stats.steps << "," << r.stats.rhs_evals << "," << r.stats.jacobian_evals << "," << per_step
+        << "," << eh << "," << es << "," << er << "," << r.replay_wall << "," << r.replay_stats.steps << ","
+        << r.replay_stats.rhs_evals << "," << ph << "," << ps << "," << pr << "\n";
+  }
+  auto motion = [](const std::vector<double>& v) {
+    std::vector<double> zero(v.size(), v.empty() ? 0.0 : v.front());
+    return rms(v, zero);
+  };
+  std::printf("reference motion (RMS from the initial state): heave %.2e m, sway %.2e m, roll %.2e rad\n",
+              motion(ref.coupled.y), motion(ref.coupled.x), motion(ref.coupled.theta));
+  std::printf("reference: %ld fluid steps, %.2f s wall, %ld integrator steps; ODE replay %.4f s\n", ref.fluid_steps,
+              ref.wall, ref.stats.steps, ref.replay_wall);
+  std::printf("table: %s/stiff_mooring.csv ; plot: /usr/bin/python3 studies/plot_stiff_mooring.py %s\n",
+              out.c_str(), out.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -154,35 +229,13 @@ int main(int argc, char** argv) {
   return mps2d::bench::exitCodeOf("stiff_mooring", [&]() -> int {
     std::filesystem::create_directories(out);
     const Setting reference{"rk4", "reference_rk4_h1e-6", {"max_substep=1e-6", "stiffness_check=substep"}};
-    std::vector<Setting> settings;
-    const bool quick = vm.count("quick") > 0;
-    settings.push_back({"rk4", "rk4_default_fail", {}});  // the refusal, for the record
-    for (const char* h : quick ? std::vector<const char*>{"1e-3"} : std::vector<const char*>{"1e-3", "8e-6", "4e-6"})
-      settings.push_back({"rk4", std::string("rk4_auto_h") + h, {std::string("max_substep=") + h, "stiffness_check=substep"}});
-    for (const char* h : quick ? std::vector<const char*>{"1e-3"}
-                               : std::vector<const char*>{"1e-3", "1e-5", "4e-6", "2e-6"})
-      settings.push_back({"symplectic_euler", std::string("symplectic_euler_auto_h") + h,
-                          {std::string("max_substep=") + h, "stiffness_check=substep"}});
-    for (const char* tol : quick ? std::vector<const char*>{"1e-6"}
-                                 : std::vector<const char*>{"1e-3", "1e-4", "1e-5", "1e-6", "1e-8"})
-      for (const char* reuse : {"false", "true"}) {
-        const double rtol = std::stod(tol);
-        char atol[32];
-        std::snprintf(atol, sizeof atol, "%.0e", rtol * 1e-3);
-        settings.push_back({"cvode_bdf", std::string("cvode_bdf_rtol") + tol + (reuse[0] == 't' ? "_reuse" : ""),
-                            {std::string("rtol=") + tol, std::string("atol=") + atol, std::string("reuse_step=") + reuse}});
-      }
-    if (!quick)
-      for (const char* reuse : {"false", "true"})
-        settings.push_back({"cvode_adams", std::string("cvode_adams_rtol1e-6") + (reuse[0] == 't' ? "_reuse" : ""),
-                            {"rtol=1e-6", "atol=1e-9", std::string("reuse_step=") + reuse}});
-
+    const std::vector<Setting> settings = comparedSettings(vm.count("quick") > 0);
     Result ref = runCoupled(scene, reference, duration, out);
     if (!ref.completed) throw std::runtime_error("the reference run failed: " + ref.failure);
     std::vector<Result> results;
     for (const auto& s : settings) results.push_back(runCoupled(scene, s, duration, out));
     runReplay(scene, ref, ref, duration);
-    for (auto& r : results) {
+    for (auto& r : results) {  // the fastest of replay_repeats replays
       Result best = r;
       for (int k = 0; k < replay_repeats; ++k) {
         Result trial = r;
@@ -191,48 +244,7 @@ int main(int argc, char** argv) {
       }
       r = best;
     }
-
-    std::ofstream csv(out + "/stiff_mooring.csv");
-    if (!csv) throw std::runtime_error("cannot write " + out + "/stiff_mooring.csv");
-    csv << "setting,scheme,completed,fluid_steps,wall_s,steps,rhs_evals,jacobian_evals,steps_per_fluid_step,"
-           "rms_heave_m,rms_sway_m,rms_roll_rad,replay_wall_s,replay_steps,replay_rhs_evals,replay_rms_heave_m,"
-           "replay_rms_sway_m,replay_rms_roll_rad\n";
-    std::printf("\nStiff tendons (%s), %.2f s, error = RMS against %s\n", scene.c_str(), duration,
-                reference.label.c_str());
-    std::printf("%-30s %6s %7s %9s %10s %6s | %9s %9s %9s | %8s %9s %9s %9s\n", "setting", "fluid", "wall s", "steps",
-                "rhs evals", "st/dt", "heave m", "sway m", "roll rad", "ODE s", "heave m", "sway m", "roll rad");
-    std::printf("%-30s %6s %7s %9s %10s %6s | %29s | %37s\n", "", "steps", "", "", "", "", "coupled run",
-                "ODE replay under the reference loads");
-    for (const auto& r : results) {
-      const double eh = r.completed ? rms(r.coupled.y, ref.coupled.y) : NAN;
-      const double es = r.completed ? rms(r.coupled.x, ref.coupled.x) : NAN;
-      const double er = r.completed ? rms(r.coupled.theta, ref.coupled.theta) : NAN;
-      const double ph = rms(r.replay.y, ref.replay.y), ps = rms(r.replay.x, ref.replay.x),
-                   pr = rms(r.replay.theta, ref.replay.theta);
-      const double per_step = r.fluid_steps > 0 ? double(r.stats.steps) / double(r.fluid_steps) : NAN;
-      if (!r.completed) {
-        std::printf("%-30s FAILED at step %ld: %.110s...\n", r.setting.label.c_str(), r.fluid_steps + 1,
-                    r.failure.c_str());
-      } else {
-        std::printf("%-30s %6ld %7.2f %9ld %10ld %6.1f | %9.2e %9.2e %9.2e | %8.4f %9.2e %9.2e %9.2e\n",
-                    r.setting.label.c_str(), r.fluid_steps, r.wall, r.stats.steps, r.stats.rhs_evals, per_step, eh,
-                    es, er, r.replay_wall, ph, ps, pr);
-      }
-      csv << r.setting.label << "," << r.setting.scheme << "," << r.completed << "," << r.fluid_steps << "," << r.wall
-          << "," << r.stats.steps << "," << r.stats.rhs_evals << "," << r.stats.jacobian_evals << "," << per_step
-          << "," << eh << "," << es << "," << er << "," << r.replay_wall << "," << r.replay_stats.steps << ","
-          << r.replay_stats.rhs_evals << "," << ph << "," << ps << "," << pr << "\n";
-    }
-    auto motion = [](const std::vector<double>& v) {
-      std::vector<double> zero(v.size(), v.empty() ? 0.0 : v.front());
-      return rms(v, zero);
-    };
-    std::printf("reference motion (RMS from the initial state): heave %.2e m, sway %.2e m, roll %.2e rad\n",
-                motion(ref.coupled.y), motion(ref.coupled.x), motion(ref.coupled.theta));
-    std::printf("reference: %ld fluid steps, %.2f s wall, %ld integrator steps; ODE replay %.4f s\n", ref.fluid_steps,
-                ref.wall, ref.stats.steps, ref.replay_wall);
-    std::printf("table: %s/stiff_mooring.csv ; plot: /usr/bin/python3 studies/plot_stiff_mooring.py %s\n",
-                out.c_str(), out.c_str());
+    writeTable(scene, out, duration, reference, ref, results);
     return 0;
   });
 }
