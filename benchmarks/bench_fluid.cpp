@@ -372,9 +372,10 @@ void printCeilings(const std::vector<Row>& rows) {
   }
 }
 
-int main(int argc, char** argv) {
-  mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
-  namespace po = boost::program_options;
+namespace {
+
+/// What the command line asks for.
+struct BenchOptions {
   std::vector<std::string> scenes, sets, solvers;
   std::vector<double> spacings;
   std::vector<int> threads;
@@ -382,97 +383,54 @@ int main(int argc, char** argv) {
   double dt = 0.0;
   std::string csv, baseline, baseline_dir;
   bool ceilings = false;
-  po::options_description desc(
-      "bench_fluid: times the MPS fluid step of dam-break scenes at several OpenMP thread counts\n"
-      "(each run builds the scene afresh, untimed; then --warmup untimed steps and --steps timed ones)");
-  desc.add_options()("help,h", "this help")(
-      "scene", po::value(&scenes)->composing()->default_value({MPS2D_SOURCE_DIR "/data/dambreak_large.ini"},
-                                                               MPS2D_SOURCE_DIR "/data/dambreak_large.ini"),
-      "scene file (repeatable; with several, or with several --l0, time per step is also fitted against particle count)")(
-      "steps", po::value(&steps)->default_value(steps), "timed steps per run")(
-      "warmup", po::value(&warmup)->default_value(warmup), "untimed steps before the timed ones")(
-      "repeats", po::value(&repeats)->default_value(repeats), "runs per scene and thread count (medians are shown)")(
-      "threads", po::value(&threads)->multitoken()->composing()->default_value({1, 2}, "1 2"),
-      "OpenMP thread counts; speed-up is relative to the first")(
-      "solver", po::value(&solvers)->composing(),
-      "pressure solver, i.e. --set solver.linear_solver=NAME (repeatable: the solvers take turns); "
-      "default: the scene's own")(
-      "l0", po::value(&spacings)->multitoken()->composing(),
-      "run every scene at each of these particle spacings [m] (--set domain.l0=L0); repeatable")(
-      "dt", po::value(&dt)->default_value(dt),
-      "fixed time step [s], i.e. --set time.adaptive=false --set time.dt=DT; 0: the scene's own")(
-      "set", po::value(&sets)->composing(), "scene override section.key=value (repeatable)")(
-      "baseline", po::value(&baseline),
-      "also build this commit's bench_fluid (git archive + CMake Release) and run it on the same scenes, "
-      "in turn with this build's runs; prints the ratio of median wall times")(
-      "baseline-dir", po::value(&baseline_dir),
-      "where to build the baseline (default: a folder named after the commit in the temporary directory; "
-      "a folder that already holds the binary is reused)")(
-      "csv", po::value(&csv), "also write the table to this CSV file")(
-      "ceilings", po::bool_switch(&ceilings),
-      "also measure the machine's ceilings at each thread count (triad bandwidth on a working set the size of "
-      "the pressure matrix, the cost of a fork-join) and set each run's pressure solve against one sparse "
-      "matrix-vector product per CG iteration at that bandwidth");
-  po::variables_map vm;
-  if (const auto stop = mps2d::bench::parseOptions("bench_fluid", argc, argv, desc, vm)) return *stop;
-  try {
-    if (steps < 1 || repeats < 1 || warmup < 0 || dt < 0.0)
-      throw po::error("--steps and --repeats must be positive, --warmup and --dt not negative");
-    for (int t : threads)
-      if (t < 1) throw po::error("--threads must be positive");
-    for (double l : spacings)
-      if (!(l > 0.0)) throw po::error("--l0 must be positive");
-    for (const auto& n : solvers) {
-      const auto names = pressureSolverChoices();
-      if (std::find(names.begin(), names.end(), n) == names.end()) {
-        std::string valid;
-        for (const auto& v : names) valid += (valid.empty() ? "" : ", ") + v;
-        throw po::error("--solver '" + n + "': unknown; valid names are: " + valid);
-      }
+};
+
+/// Throws po::error for an option out of its range.
+void checkOptions(const BenchOptions& o) {
+  if (o.steps < 1 || o.repeats < 1 || o.warmup < 0 || o.dt < 0.0)
+    throw boost::program_options::error("--steps and --repeats must be positive, --warmup and --dt not negative");
+  for (int t : o.threads)
+    if (t < 1) throw boost::program_options::error("--threads must be positive");
+  for (double l : o.spacings)
+    if (!(l > 0.0)) throw boost::program_options::error("--l0 must be positive");
+  for (const auto& n : o.solvers) {
+    const auto names = pressureSolverChoices();
+    if (std::find(names.begin(), names.end(), n) == names.end()) {
+      std::string valid;
+      for (const auto& v : names) valid += (valid.empty() ? "" : ", ") + v;
+      throw boost::program_options::error("--solver '" + n + "': unknown; valid names are: " + valid);
     }
-  } catch (const po::error& e) {
-    std::cerr << "bench_fluid: <command line>: " << e.what() << "\n" << desc << "\n";
-    return 2;
   }
-  if (dt > 0.0) {
-    sets.push_back("time.adaptive=false");
-    sets.push_back("time.dt=" + std::to_string(dt));
-  }
-  if (solvers.empty()) solvers.push_back("");  // the scene's own
-  // Cases: every scene at every --l0 (or at its own spacing).
-  struct Case {
-    std::string file, name;
-    std::vector<std::string> sets;
-  };
-  std::vector<Case> cases;
-  for (const auto& f : scenes) {
+}
+
+/// A scene at one spacing: every scene at every --l0 (or at its own spacing).
+struct BenchCase {
+  std::string file, name;
+  std::vector<std::string> sets;
+};
+
+std::vector<BenchCase> benchCases(const BenchOptions& o) {
+  std::vector<BenchCase> cases;
+  for (const auto& f : o.scenes) {
     const std::string stem = std::filesystem::path(f).stem().string();
-    if (spacings.empty()) cases.push_back({f, stem, sets});
-    for (double l : spacings) {
+    if (o.spacings.empty()) cases.push_back({f, stem, o.sets});
+    for (double l : o.spacings) {
       char v[64];
       std::snprintf(v, sizeof v, "%g", l);
-      auto ov = sets;
+      auto ov = o.sets;
       ov.push_back(std::string("domain.l0=") + v);
       cases.push_back({f, stem + "@" + v, ov});
     }
   }
+  return cases;
+}
 
-  std::filesystem::path baseline_bin;
-  std::string baseline_sha;
-  if (!baseline.empty()) {
-    try {
-      baseline_bin = buildBaseline(baseline, baseline_dir, baseline_sha);
-    } catch (const std::exception& e) {
-      std::cerr << "bench_fluid: " << e.what() << "\n";
-      return 1;
-    }
-  }
-
-  std::printf("# bench_fluid: %d timed steps after %d warm-up, %d repeat(s), threads", steps, warmup, repeats);
-  for (int t : threads) std::printf(" %d", t);
+void printHeader(const BenchOptions& o, const std::filesystem::path& baseline_bin, const std::string& baseline_sha) {
+  std::printf("# bench_fluid: %d timed steps after %d warm-up, %d repeat(s), threads", o.steps, o.warmup, o.repeats);
+  for (int t : o.threads) std::printf(" %d", t);
   std::printf("; omp_get_num_procs() = %d; load average at start %s\n", omp_get_num_procs(), loadAverage().c_str());
-  if (dt > 0.0)
-    std::printf("# fixed dt = %g s in every scene\n", dt);
+  if (o.dt > 0.0)
+    std::printf("# fixed dt = %g s in every scene\n", o.dt);
   else
     std::printf("# time step: each scene's own; adaptive dt is fine here, since every run takes the same number "
                 "of steps from the same state, so the dt sequence and the work are the same at every thread count\n");
@@ -480,56 +438,151 @@ int main(int argc, char** argv) {
     std::printf("# baseline: commit %s (%s), run in turn with this build, its default pressure solver\n",
                 baseline_sha.c_str(), baseline_bin.c_str());
   std::fflush(stdout);
+}
 
-  // Rows: per scene, per thread count, the baseline first, then each solver.
+/// Times every case at every thread count, the baseline first, then each
+/// solver, `repeats` rounds in turn; one row per (case, thread count, solver).
+std::vector<Row> timeCases(const BenchOptions& o, const std::vector<BenchCase>& cases,
+                           const std::filesystem::path& baseline_bin, const std::string& baseline_sha) {
   std::vector<Row> rows;
   struct Job {
     std::size_t scene, row;  ///< index into cases and rows
     int solver;  ///< index into solvers, -1: the baseline
   };
   std::vector<Job> jobs;
-  try {
-    std::vector<std::vector<SceneDescription>> descs(cases.size());
-    for (std::size_t i = 0; i < cases.size(); ++i)
-      for (const auto& sv : solvers) {
-        auto ov = cases[i].sets;
-        if (!sv.empty()) ov.push_back("solver.linear_solver=" + sv);
-        descs[i].push_back(readScene(cases[i].file, ov));
+  std::vector<std::vector<SceneDescription>> descs(cases.size());
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    for (const auto& sv : o.solvers) {
+      auto ov = cases[i].sets;
+      if (!sv.empty()) ov.push_back("solver.linear_solver=" + sv);
+      descs[i].push_back(readScene(cases[i].file, ov));
+    }
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    for (int t : o.threads) {
+      if (!baseline_bin.empty()) {
+        jobs.push_back({i, rows.size(), -1});
+        rows.push_back({cases[i].name, "baseline " + baseline_sha.substr(0, 7), t, 0, o.steps, {}});
       }
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-      for (int t : threads) {
-        if (!baseline_bin.empty()) {
-          jobs.push_back({i, rows.size(), -1});
-          rows.push_back({cases[i].name, "baseline " + baseline_sha.substr(0, 7), t, 0, steps, {}});
-        }
-        for (std::size_t k = 0; k < solvers.size(); ++k) {
-          jobs.push_back({i, rows.size(), static_cast<int>(k)});
-          rows.push_back(
-              {cases[i].name, solvers[k].empty() ? descs[i][k].sim.pressure.linear_solver : solvers[k], t, 0, steps, {}});
-        }
+      for (std::size_t k = 0; k < o.solvers.size(); ++k) {
+        jobs.push_back({i, rows.size(), static_cast<int>(k)});
+        rows.push_back({cases[i].name, o.solvers[k].empty() ? descs[i][k].sim.pressure.linear_solver : o.solvers[k], t,
+                        0, o.steps, {}});
       }
     }
-    // Make each solver once before timing: cg_amg initialises MPI and hypre
-    // for the process on first use (about 0.6 s here), a one-time cost.
-    // ("auto" may pick cg_amg, so it is initialised for it too.)
-    for (const auto& d : descs.front())
-      makeLinearSolver(d.sim.pressure.linear_solver == "auto" ? "cg_amg" : d.sim.pressure.linear_solver);
-    for (int rep = 0; rep < repeats; ++rep)
-      for (const Job& j : jobs) {
-        Row& row = rows[j.row];
-        Sample s;
-        if (j.solver < 0) {
-          s = runBaseline(baseline_bin, std::filesystem::absolute(cases[j.scene].file).string(), cases[j.scene].sets,
-                          warmup, steps, row.threads, row.particles);
-        } else {
-          omp_set_num_threads(row.threads);  // Eigen's sparse products follow omp_get_max_threads()
-          s = runOnce(descs[j.scene][static_cast<std::size_t>(j.solver)], warmup, steps, row.particles);
-        }
-        row.samples.push_back(s);
-        std::fprintf(stderr, "  %s, %s, %d thread(s), repeat %d: %.3f s wall, %.2f cpu/wall, %.2f CG it/step\n",
-                     row.scene.c_str(), row.solver.c_str(), row.threads, rep + 1, s.wall, s.cpu / s.wall,
-                     double(s.cg_iterations) / steps);
+  }
+  // Make each solver once before timing: cg_amg initialises MPI and hypre
+  // for the process on first use (about 0.6 s here), a one-time cost.
+  // ("auto" may pick cg_amg, so it is initialised for it too.)
+  for (const auto& d : descs.front())
+    makeLinearSolver(d.sim.pressure.linear_solver == "auto" ? "cg_amg" : d.sim.pressure.linear_solver);
+  for (int rep = 0; rep < o.repeats; ++rep)
+    for (const Job& j : jobs) {
+      Row& row = rows[j.row];
+      Sample s;
+      if (j.solver < 0) {
+        s = runBaseline(baseline_bin, std::filesystem::absolute(cases[j.scene].file).string(), cases[j.scene].sets,
+                        o.warmup, o.steps, row.threads, row.particles);
+      } else {
+        omp_set_num_threads(row.threads);  // Eigen's sparse products follow omp_get_max_threads()
+        s = runOnce(descs[j.scene][static_cast<std::size_t>(j.solver)], o.warmup, o.steps, row.particles);
       }
+      row.samples.push_back(s);
+      std::fprintf(stderr, "  %s, %s, %d thread(s), repeat %d: %.3f s wall, %.2f cpu/wall, %.2f CG it/step\n",
+                   row.scene.c_str(), row.solver.c_str(), row.threads, rep + 1, s.wall, s.cpu / s.wall,
+                   double(s.cg_iterations) / o.steps);
+    }
+  return rows;
+}
+
+/// The tables, fits, ratios and memory; the CSV if asked. Exit code.
+int report(const BenchOptions& o, const std::vector<Row>& rows) {
+  std::printf("\n");
+  printTable(std::cout, rows, false);
+  printFits(rows);
+  printBaselineRatios(rows);
+  if (o.ceilings) printCeilings(rows);
+  std::size_t most = 0;
+  for (const auto& r : rows) most = std::max(most, r.particles);
+  std::printf("\n# peak resident memory of this process %.1f MiB (%.2f kB per particle of the largest scene)\n",
+              peakRssMiB(), most ? peakRssMiB() * 1024.0 / double(most) : 0.0);
+  std::printf("# load average at end %s\n", loadAverage().c_str());
+  if (!o.csv.empty()) {
+    std::ofstream out(o.csv);
+    printTable(out, rows, true);
+    if (!out) {
+      std::cerr << "bench_fluid: cannot write " << o.csv << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mps2d::preferPassiveOpenMpWaiting(argv);  // before any OpenMP region; see app/wait_policy.hpp
+  namespace po = boost::program_options;
+  BenchOptions o;
+  po::options_description desc(
+      "bench_fluid: times the MPS fluid step of dam-break scenes at several OpenMP thread counts\n"
+      "(each run builds the scene afresh, untimed; then --warmup untimed steps and --steps timed ones)");
+  desc.add_options()("help,h", "this help")(
+      "scene", po::value(&o.scenes)->composing()->default_value({MPS2D_SOURCE_DIR "/data/dambreak_large.ini"},
+                                                               MPS2D_SOURCE_DIR "/data/dambreak_large.ini"),
+      "scene file (repeatable; with several, or with several --l0, time per step is also fitted against particle count)")(
+      "steps", po::value(&o.steps)->default_value(o.steps), "timed steps per run")(
+      "warmup", po::value(&o.warmup)->default_value(o.warmup), "untimed steps before the timed ones")(
+      "repeats", po::value(&o.repeats)->default_value(o.repeats), "runs per scene and thread count (medians are shown)")(
+      "threads", po::value(&o.threads)->multitoken()->composing()->default_value({1, 2}, "1 2"),
+      "OpenMP thread counts; speed-up is relative to the first")(
+      "solver", po::value(&o.solvers)->composing(),
+      "pressure solver, i.e. --set solver.linear_solver=NAME (repeatable: the solvers take turns); "
+      "default: the scene's own")(
+      "l0", po::value(&o.spacings)->multitoken()->composing(),
+      "run every scene at each of these particle spacings [m] (--set domain.l0=L0); repeatable")(
+      "dt", po::value(&o.dt)->default_value(o.dt),
+      "fixed time step [s], i.e. --set time.adaptive=false --set time.dt=DT; 0: the scene's own")(
+      "set", po::value(&o.sets)->composing(), "scene override section.key=value (repeatable)")(
+      "baseline", po::value(&o.baseline),
+      "also build this commit's bench_fluid (git archive + CMake Release) and run it on the same scenes, "
+      "in turn with this build's runs; prints the ratio of median wall times")(
+      "baseline-dir", po::value(&o.baseline_dir),
+      "where to build the baseline (default: a folder named after the commit in the temporary directory; "
+      "a folder that already holds the binary is reused)")(
+      "csv", po::value(&o.csv), "also write the table to this CSV file")(
+      "ceilings", po::bool_switch(&o.ceilings),
+      "also measure the machine's ceilings at each thread count (triad bandwidth on a working set the size of "
+      "the pressure matrix, the cost of a fork-join) and set each run's pressure solve against one sparse "
+      "matrix-vector product per CG iteration at that bandwidth");
+  po::variables_map vm;
+  if (const auto stop = mps2d::bench::parseOptions("bench_fluid", argc, argv, desc, vm)) return *stop;
+  try {
+    checkOptions(o);
+  } catch (const po::error& e) {
+    std::cerr << "bench_fluid: <command line>: " << e.what() << "\n" << desc << "\n";
+    return 2;
+  }
+  if (o.dt > 0.0) {
+    o.sets.push_back("time.adaptive=false");
+    o.sets.push_back("time.dt=" + std::to_string(o.dt));
+  }
+  if (o.solvers.empty()) o.solvers.push_back("");  // the scene's own
+  const std::vector<BenchCase> cases = benchCases(o);
+
+  std::filesystem::path baseline_bin;
+  std::string baseline_sha;
+  if (!o.baseline.empty()) {
+    try {
+      baseline_bin = buildBaseline(o.baseline, o.baseline_dir, baseline_sha);
+    } catch (const std::exception& e) {
+      std::cerr << "bench_fluid: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  printHeader(o, baseline_bin, baseline_sha);
+  std::vector<Row> rows;
+  try {
+    rows = timeCases(o, cases, baseline_bin, baseline_sha);
   } catch (const InputError& e) {
     std::cerr << "bench_fluid: bad input: " << e.what() << "\n";
     return 2;
@@ -537,24 +590,5 @@ int main(int argc, char** argv) {
     std::cerr << "bench_fluid: " << e.what() << "\n";
     return 1;
   }
-
-  std::printf("\n");
-  printTable(std::cout, rows, false);
-  printFits(rows);
-  printBaselineRatios(rows);
-  if (ceilings) printCeilings(rows);
-  std::size_t most = 0;
-  for (const auto& r : rows) most = std::max(most, r.particles);
-  std::printf("\n# peak resident memory of this process %.1f MiB (%.2f kB per particle of the largest scene)\n",
-              peakRssMiB(), most ? peakRssMiB() * 1024.0 / double(most) : 0.0);
-  std::printf("# load average at end %s\n", loadAverage().c_str());
-  if (!csv.empty()) {
-    std::ofstream out(csv);
-    printTable(out, rows, true);
-    if (!out) {
-      std::cerr << "bench_fluid: cannot write " << csv << "\n";
-      return 1;
-    }
-  }
-  return 0;
+  return report(o, rows);
 }
