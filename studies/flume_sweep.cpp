@@ -819,7 +819,8 @@ double kt(double out, double in) {
   return analysis::transmissivity(out, in);
 }
 
-int collect(const std::string& outdir) {
+/// The case folders' results under `outdir`, checked to be of one sweep.
+std::map<int, Row> readSweep(const std::string& outdir) {
   if (!fs::is_directory(outdir)) throw InputError("--collect " + outdir + ": no such folder");
   std::map<int, Row> rows;
   for (const auto& e : fs::directory_iterator(outdir)) {
@@ -839,6 +840,83 @@ int collect(const std::string& outdir) {
       if (r.at(key) != first.at(key))
         throw InputError(outdir + "/case_" + std::to_string(k) + ": " + key + " = " + r.at(key) + ", other cases " +
                          first.at(key) + ": the cases are from different sweeps");
+  return rows;
+}
+
+/// One case's line of the CSV, the table and (body rows) the motion table;
+/// Kt against the height its wave's no-body case measured at 5 m.
+void writeCaseRow(int k, const Row& r, const std::map<int, Row>& rows, std::ostream& csv, std::ostream& tab,
+                  std::ostream& motion) {
+  auto opt = [&r = r](const std::string& c) { return r.count(c) ? r.at(c) : std::string(); };
+  const int base = k - k % 3;
+  const Row* none = rows.count(base) ? &rows.at(base) : nullptr;
+  const double Hin = none ? val(*none, "H_g5_m") : kNaN, H1in = none ? val(*none, "H1_g5_m") : kNaN;
+  const double Lm = none ? val(*none, "measured_wavelength_m") : kNaN;
+  const double L3 = none ? val(*none, "stokes3_wavelength_m") : kNaN;
+  const double H4 = val(r, "H_g4_m"), H6 = val(r, "H_g6_m"), H14 = val(r, "H1_g4_m"), H16 = val(r, "H1_g6_m");
+  const double kt4 = kt(H4, Hin), kt6 = kt(H6, Hin);
+  csv << k << "," << r.at("tide") << "," << r.at("depth_m") << "," << r.at("period_s") << "," << r.at("prototype_period_s")
+      << "," << r.at("table1_wavelength_m") << "," << r.at("target_wavelength_m") << "," << exact(Lm) << "," << exact(L3) << "," << exact(Hin) << "," << exact(H4) << ","
+      << exact(H6) << "," << exact(kt4) << "," << exact(kt6) << "," << exact(H1in) << "," << exact(H14) << ","
+      << exact(H16) << "," << exact(kt(H14, H1in)) << "," << exact(kt(H16, H1in)) << "," << r.at("measured_period_s")
+      << "," << r.at("absorber_reflection") << "," << r.at("body") << "," << r.at("window_start_s") << ","
+      << r.at("window_end_s") << "," << r.at("reflection_window_start_s") << "," << r.at("l0_m") << ","
+      << r.at("duration_s") << "," << exact(strokeGain(r)) << "," << opt("hold");
+  for (const char* m : kMotion) csv << "," << opt(m);
+  for (const char* m : {"second_bound_m", "second_stokes_bound_m", "second_free_m", "free_second_to_first"}) csv << "," << opt(m);
+  csv << "," << r.at("particles") << "," << r.at("steps") << "," << r.at("wall_s") << "\n";
+  auto f = [](double x, int p) { return std::isfinite(x) ? num(x, p) : std::string("-"); };
+  tab << "| " << r.at("tide") << " | " << r.at("depth_m") << " | " << r.at("period_s") << " | "
+      << r.at("prototype_period_s") << " | " << r.at("table1_wavelength_m") << " | " << f(val(r, "target_wavelength_m"), 4) << " | " << f(Lm, 4) << " | " << f(L3, 4) << " | "
+      << f(Hin, 3) << " | " << f(H4, 3) << " | " << f(H6, 3) << " | " << f(kt4, 3) << " | " << f(kt6, 3) << " | "
+      << f(val(r, "absorber_reflection"), 2) << " | " << r.at("body") << " | " << f(strokeGain(r), 4) << " | " << f(val(r, "window_start_s"), 4)
+      << "-" << f(val(r, "window_end_s"), 4) << " | " << f(val(r, "wall_s"), 4) << " |\n";
+  if (r.count("roll_mean_deg"))
+    motion << "| " << r.at("tide") << " | " << r.at("prototype_period_s") << " | " << r.at("body") << " | " << opt("hold")
+           << " | " << f(val(r, "roll_mean_deg"), 3) << " | " << f(val(r, "roll_amplitude_deg"), 3) << " | "
+           << f(val(r, "surge_amplitude_m"), 3) << " | " << f(val(r, "heave_amplitude_m"), 3) << " | "
+           << f(val(r, "orbit_ratio"), 2) << " | " << f(val(r, "orbit_angle_deg"), 3) << " | "
+           << f(val(r, "hold_max_force_N_m"), 4) << " | " << f(val(r, "slack_fraction"), 2) << " |\n";
+}
+
+/// What the table's columns are, above it.
+std::string sweepHead(const std::map<int, Row>& rows, double wall) {
+  const Row& first = rows.begin()->second;
+  std::ostringstream head;
+  head << "# Table 1 sweep: transmissivity of the floating breakwater (seed section 3.2, eq 25)\n\n"
+       << rows.size() << " case(s), l0 = " << first.at("l0_m") << " m, " << first.at("duration_s")
+       << " s each, wall time " << num(wall, 5) << " s in all.\n\n"
+       << "Heights are mean zero-up-crossing heights over the window (the first-harmonic heights 2|z1| are in "
+          "flume_sweep.csv). Kt = H / H_inc x 100 % (eq 25), H_inc the height at 5 m (gauge g5) without the body, of "
+          "the same wave. L target: linear dispersion at the depth run (waves/wave_theory); L Stokes 3: Stokes' third order (Fenton 1985) "
+          "for the measured first-harmonic height at 5 m, the amplitude dispersion of a steep wave. The no-body rows give H(4 m) / H_inc and H(6 m) / H_inc of the empty flume (its own loss "
+          "along the flume). The window, per wave: from the end of the paddle's start ramp reaching the farthest "
+          "gauge at the group velocity, to the ramp's middle returning there after a reflection from the flume's end "
+          "wall (or the end of the run). L measured: phase between the gauges at 4 and 6 m without the body. Kr "
+          "absorber: Mansard & Funke (1980) on the gauges at 6.0, 6.3, 6.8 m, over the time after the end wall's "
+          "reflection has returned to them (to the end of the run), with the wavenumber of Stokes' third order for "
+          "the incident height the separation finds; '-' where that is shorter than one period. "
+          "The body's own reflection is not given (one gauge only in front of it). gain: the paddle's stroke gain "
+          "on the Biesel stroke (1: uncalibrated; from --calibrate-from: the empty flume's calibration).\n\n";
+  return head.str();
+}
+
+/// The breakwater's motion table (empty without body rows).
+std::string motionSection(const std::ostringstream& motion) {
+  std::string mot;
+  if (!motion.str().empty())
+    mot = "\nThe breakwater's motion over the same window: roll mean (> 0 leans the top toward the paddle, into the "
+          "waves) and first-harmonic amplitude, surge and heave amplitudes of its centre, the orbit of the centre "
+          "(minor / major axis, 0 a line or the hinge's arc, and the major axis' angle from +x), the largest hinge "
+          "force or line tension, the fraction of the window with a slack line.\n\n"
+          "| tide | Tp s | body | hold | roll mean deg | roll amp deg | surge amp m | heave amp m | orbit ratio | "
+          "orbit angle deg | max hold force N/m | slack |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
+          motion.str();
+  return mot;
+}
+
+int collect(const std::string& outdir) {
+  const std::map<int, Row> rows = readSweep(outdir);
   // Each row with its wave's no-body case: the incident height at 5 m (g5)
   // and the wavelength are the no-body run's (seed: "measured at 5.0 m
   // from the wavemaker without the breakwater").
@@ -859,65 +937,12 @@ int collect(const std::string& outdir) {
   double wall = 0;
   std::ostringstream motion;  // the breakwater's motion, body rows only
   for (const auto& [k, r] : rows) {
-    auto opt = [&r = r](const std::string& c) { return r.count(c) ? r.at(c) : std::string(); };
-    const int base = k - k % 3;
-    const Row* none = rows.count(base) ? &rows.at(base) : nullptr;
-    const double Hin = none ? val(*none, "H_g5_m") : kNaN, H1in = none ? val(*none, "H1_g5_m") : kNaN;
-    const double Lm = none ? val(*none, "measured_wavelength_m") : kNaN;
-    const double L3 = none ? val(*none, "stokes3_wavelength_m") : kNaN;
-    const double H4 = val(r, "H_g4_m"), H6 = val(r, "H_g6_m"), H14 = val(r, "H1_g4_m"), H16 = val(r, "H1_g6_m");
-    const double kt4 = kt(H4, Hin), kt6 = kt(H6, Hin);
     wall += val(r, "wall_s");
-    csv << k << "," << r.at("tide") << "," << r.at("depth_m") << "," << r.at("period_s") << "," << r.at("prototype_period_s")
-        << "," << r.at("table1_wavelength_m") << "," << r.at("target_wavelength_m") << "," << exact(Lm) << "," << exact(L3) << "," << exact(Hin) << "," << exact(H4) << ","
-        << exact(H6) << "," << exact(kt4) << "," << exact(kt6) << "," << exact(H1in) << "," << exact(H14) << ","
-        << exact(H16) << "," << exact(kt(H14, H1in)) << "," << exact(kt(H16, H1in)) << "," << r.at("measured_period_s")
-        << "," << r.at("absorber_reflection") << "," << r.at("body") << "," << r.at("window_start_s") << ","
-        << r.at("window_end_s") << "," << r.at("reflection_window_start_s") << "," << r.at("l0_m") << ","
-        << r.at("duration_s") << "," << exact(strokeGain(r)) << "," << opt("hold");
-    for (const char* m : kMotion) csv << "," << opt(m);
-    for (const char* m : {"second_bound_m", "second_stokes_bound_m", "second_free_m", "free_second_to_first"}) csv << "," << opt(m);
-    csv << "," << r.at("particles") << "," << r.at("steps") << "," << r.at("wall_s") << "\n";
-    auto f = [](double x, int p) { return std::isfinite(x) ? num(x, p) : std::string("-"); };
-    tab << "| " << r.at("tide") << " | " << r.at("depth_m") << " | " << r.at("period_s") << " | "
-        << r.at("prototype_period_s") << " | " << r.at("table1_wavelength_m") << " | " << f(val(r, "target_wavelength_m"), 4) << " | " << f(Lm, 4) << " | " << f(L3, 4) << " | "
-        << f(Hin, 3) << " | " << f(H4, 3) << " | " << f(H6, 3) << " | " << f(kt4, 3) << " | " << f(kt6, 3) << " | "
-        << f(val(r, "absorber_reflection"), 2) << " | " << r.at("body") << " | " << f(strokeGain(r), 4) << " | " << f(val(r, "window_start_s"), 4)
-        << "-" << f(val(r, "window_end_s"), 4) << " | " << f(val(r, "wall_s"), 4) << " |\n";
-    if (r.count("roll_mean_deg"))
-      motion << "| " << r.at("tide") << " | " << r.at("prototype_period_s") << " | " << r.at("body") << " | " << opt("hold")
-             << " | " << f(val(r, "roll_mean_deg"), 3) << " | " << f(val(r, "roll_amplitude_deg"), 3) << " | "
-             << f(val(r, "surge_amplitude_m"), 3) << " | " << f(val(r, "heave_amplitude_m"), 3) << " | "
-             << f(val(r, "orbit_ratio"), 2) << " | " << f(val(r, "orbit_angle_deg"), 3) << " | "
-             << f(val(r, "hold_max_force_N_m"), 4) << " | " << f(val(r, "slack_fraction"), 2) << " |\n";
+    writeCaseRow(k, r, rows, csv, tab, motion);
   }
-  std::ostringstream head;
-  head << "# Table 1 sweep: transmissivity of the floating breakwater (seed section 3.2, eq 25)\n\n"
-       << rows.size() << " case(s), l0 = " << first.at("l0_m") << " m, " << first.at("duration_s")
-       << " s each, wall time " << num(wall, 5) << " s in all.\n\n"
-       << "Heights are mean zero-up-crossing heights over the window (the first-harmonic heights 2|z1| are in "
-          "flume_sweep.csv). Kt = H / H_inc x 100 % (eq 25), H_inc the height at 5 m (gauge g5) without the body, of "
-          "the same wave. L target: linear dispersion at the depth run (waves/wave_theory); L Stokes 3: Stokes' third order (Fenton 1985) "
-          "for the measured first-harmonic height at 5 m, the amplitude dispersion of a steep wave. The no-body rows give H(4 m) / H_inc and H(6 m) / H_inc of the empty flume (its own loss "
-          "along the flume). The window, per wave: from the end of the paddle's start ramp reaching the farthest "
-          "gauge at the group velocity, to the ramp's middle returning there after a reflection from the flume's end "
-          "wall (or the end of the run). L measured: phase between the gauges at 4 and 6 m without the body. Kr "
-          "absorber: Mansard & Funke (1980) on the gauges at 6.0, 6.3, 6.8 m, over the time after the end wall's "
-          "reflection has returned to them (to the end of the run), with the wavenumber of Stokes' third order for "
-          "the incident height the separation finds; '-' where that is shorter than one period. "
-          "The body's own reflection is not given (one gauge only in front of it). gain: the paddle's stroke gain "
-          "on the Biesel stroke (1: uncalibrated; from --calibrate-from: the empty flume's calibration).\n\n";
-  std::string mot;
-  if (!motion.str().empty())
-    mot = "\nThe breakwater's motion over the same window: roll mean (> 0 leans the top toward the paddle, into the "
-          "waves) and first-harmonic amplitude, surge and heave amplitudes of its centre, the orbit of the centre "
-          "(minor / major axis, 0 a line or the hinge's arc, and the major axis' angle from +x), the largest hinge "
-          "force or line tension, the fraction of the window with a slack line.\n\n"
-          "| tide | Tp s | body | hold | roll mean deg | roll amp deg | surge amp m | heave amp m | orbit ratio | "
-          "orbit angle deg | max hold force N/m | slack |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
-          motion.str();
-  md << head.str() << tab.str() << mot;
-  std::cout << head.str() << tab.str() << mot;
+  const std::string head = sweepHead(rows, wall), mot = motionSection(motion);
+  md << head << tab.str() << mot;
+  std::cout << head << tab.str() << mot;
   for (const auto& [k, r] : rows)
     if (r.count("notes") && !r.at("notes").empty()) {
       md << "\ncase " << k << ": " << r.at("notes") << "\n";
