@@ -343,7 +343,7 @@ double peakRssMiB() {
 
 // --ceilings: the machine's triad bandwidth on a working set of one pressure
 // matrix and its fork-join cost, at each thread count; then, per run, the
-// CG time per step (set-up excluded) against the bound, one
+// CG time per step (set-up excluded) against its lower bound, one
 // matrix-vector product per iteration at that bandwidth.
 void printCeilings(const std::vector<Row>& rows) {
   std::printf("\nmachine ceilings (--ceilings; medians of 5 rounds of a triad a = b + s c, 24 bytes an element):\n");

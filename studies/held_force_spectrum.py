@@ -31,7 +31,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # csv_table.py, 
 import csv_table  # noqa: E402
 
 WEIGHT = 500.0 * 0.3 * 0.1 * 9.81  # rho_b B H g of the section-3.1 barge [N/m]
-WINDOWS = [(1.0, 3.0), (3.0, 7.0)]  # the issue's window; the settled one
+WINDOWS = [(1.0, 3.0), (3.0, 7.0)]  # the early window; the settled one
 BANDS = [(0, 2), (2, 10), (10, 50), (50, 200), (200, math.inf)]
 ROLL_PERIOD = 0.70
 REPORTED_TAU = 0.002  # pressure_schemes' held "lp" cells (kHeldLowPass there)

@@ -116,7 +116,7 @@ def plot_held(runs, png):
         if shown.size:
             lo, hi = min(lo, shown.min()), max(hi, shown.max())
     ax.axhspan(0.99, 1.01, color="0.85", zorder=0, label="goal: +-1 % of the weight")
-    ax.axvline(3.0, color="0.5", lw=0.8, ls="--")  # the window (1, 3] s ends, the settled one begins
+    ax.axvline(3.0, color="0.5", lw=0.8, ls="--")  # the early window (1, 3] s ends, the settled one begins
     ax.set_xlim(1.0, t_end)
     pad = 0.05 * (hi - lo)
     ax.set_ylim(lo - pad, hi + pad)

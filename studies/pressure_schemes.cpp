@@ -7,7 +7,7 @@
 //             equation-of-motion model (data/still_water.ini +
 //             data/bodies_test/barge_equation_of_motion.ini, x, y and
 //             rotation locked): mean and noise of the hull force Fy against
-//             the weight over t in (1, 3] s (the issue's window) and over
+//             the weight over t in (1, 3] s (the early window) and over
 //             (3, 7] s, once the water has settled from its lattice start;
 //   slosh     free sloshing (data/sloshing.ini): period and damping ratio of
 //             the first standing mode, fitted over 13 gauges, against linear
@@ -256,12 +256,12 @@ std::string caseDambreak(const Scheme& sc, const Options& o, Row& r) {
 
 // The barge of section 3.1 held at its draft: the hull force of the
 // equation-of-motion model (eqs 16-17) must carry the weight, quietly.
-// The issue's window is (1, 3] s; the settled one runs from 3 s to the end.
+// The early window is (1, 3] s; the settled one runs from 3 s to the end.
 constexpr double kHeldSettledFrom = 3.0, kHeldEnd = 7.0;
-// The issue allows a time filter on the force if its time constant and its
+// A time filter on the force is acceptable when its time constant and its
 // effect on phase are reported. Most of the corrected gradient's settled
-// noise is above 200 Hz, step-to-step jitter (docs/pressure.md, eighth
-// round); a first-order low-pass of 2 ms, computed on the recorded series
+// noise is above 200 Hz, step-to-step jitter (docs/pressure/measurements.md,
+// "Where the held force's noise lives"); a first-order low-pass of 2 ms, computed on the recorded series
 // after the run, takes it out and lags the barge's 0.70 s roll by 1.0 deg.
 // The run itself is not filtered (body.NAME.force_filter is the filter
 // inside the coupling).
@@ -295,7 +295,7 @@ std::string caseHeld(const Scheme& sc, const Options& o, Row& r) {
   r["held_mean_over_weight"] = w.mean / weight;
   r["held_std_percent"] = 100.0 * w.std / weight;
   r["held_max_dev_percent"] = 100.0 * w.max_dev / weight;
-  // The issue's window (1, 3] s holds the water's settling from the lattice
+  // The early window (1, 3] s holds the water's settling from the lattice
   // start: the force still climbs 2-3 % of the weight a second there, and
   // stops by 3 s. (3, 7] s is the settled water's noise.
   const auto ws = analysis::windowStats(fy, kHeldSettledFrom, kHeldEnd, weight);

@@ -10,8 +10,8 @@ For each snapshot of an mps2d run (the HDF5 file the run writes) it prints:
   means the water there takes 1.3 % more room than it started with;
 - their number density (eq 5, the linear kernel with re = --re l0) and the
   number density the same arrangement has at the nominal density, that is
-  with the kernel radius stretched by sqrt(area) (docs/pressure.md, eleventh
-  round). A square lattice has 9.013 at re = 3.1 l0, a hexagonal one 9.153;
+  with the kernel radius stretched by sqrt(area) (docs/pressure/measurements.md, "The water's volume, and the
+  lattice n0 is taken on"). A square lattice has 9.013 at re = 3.1 l0, a hexagonal one 9.153;
 - the mean count of neighbours within 1.25 sqrt(area) l0: 4 on a square
   lattice, 6 on a hexagonal one;
 - the fluid particles per l0^2 in the layers 0-1 l0 and 1-2 l0 below the
@@ -20,8 +20,8 @@ For each snapshot of an mps2d run (the HDF5 file the run writes) it prints:
 - the fluid particles eq 13 marks as free surface, how many of them lie more
   than 2 l0 under the level (anywhere in x), and the rms speed of the marked
   and of the other fluid particles [m/s] (the solved surface's thin layers
-  mark submerged particles, and it jitters: docs/pressure.md, thirteenth
-  round).
+  mark submerged particles, and it jitters: docs/pressure/measurements.md,
+  "What holds the top row down, and a solved free surface").
 
 Needs numpy, h5py and scipy (Debian: python3-numpy python3-h5py python3-scipy);
 run it under /usr/bin/python3. Example, from docs/pressure.md:

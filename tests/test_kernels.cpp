@@ -741,8 +741,8 @@ INSTANTIATE_TEST_SUITE_P(Kernels, ViscousLaplacian, ::testing::Values(KernelType
 // - hexagonal of spacing a = l0 sqrt(2/sqrt 3) = 1.0746 l0: 6 at a, 6 at
 //   sqrt 3 a, 6 at 2a and 12 at sqrt 7 a (30; the next shell, 3a = 3.22 l0,
 //   is outside).
-// The ratio of the two n0, 1.0155, is the figure docs/pressure.md's eleventh
-// round gives for the settled water's excess. Tolerance 1e-12 relative.
+// The ratio of the two n0, 1.0155, is the figure docs/pressure/measurements.md ("The
+// water's volume, and the lattice n0 is taken on") gives for the settled water's excess. Tolerance 1e-12 relative.
 TEST(ReferenceLattice, ConstantsAreTheShellSumsOfEachLattice) {
   struct Shell {
     double r;  // in l0

@@ -125,7 +125,7 @@ TEST(PressureAnalysis, StandingModesOfASampledSurface) {
 
 TEST(PressureAnalysis, DecayFitOfADampedCosine) {
   // a = 0.025 exp(-zeta w t) cos(w t) with T = 1.013 s, zeta = 0.03 (the
-  // damping the issue measured) and 0.004 (near the goal), sampled every
+  // damping measured before the change of scheme) and 0.004 (near the goal), sampled every
   // 1 ms for 8 s, plus a weak 0.547 s third mode that the extrema must not
   // confuse with the first.
   for (double zeta : {0.03, 0.004}) {

@@ -1,7 +1,7 @@
 // Whole dam breaks (Koshizuka & Oka 1996, data/dambreak_ko1996.ini and
 // _fine.ini) under the speed issue's levers: the surge front must match the
 // default run's within 0.5 % at every Martin & Moyce (1952) time T <= 3 of
-// data/reference/dambreak/ (the accuracy bound: a faster option must
+// data/reference/dambreak/ (the accuracy bound: a faster option must
 // not move the validated result).
 // - The pressure solvers cg_amg and cholmod against the default cg_jacobi.
 //   They agree to the solve tolerance in one step (test_linear_solvers); over
@@ -100,7 +100,7 @@ void compareSolvers(const std::string& scene) {
 // change of C (0.19, 0.21) alone moves it by 0.8-2.1 % on these scenes
 // (measured), while the solvers above agree to 0.002 %. So the bound on the
 // larger step is the default's own spread under that 5 % change, measured in
-// the same test, times 1.5, and never below the 0.5 %. Measured:
+// the same test, times 1.5, and never below 0.5 %. Measured:
 // 1.9 % against a spread of 1.6 % (coarse), 1.4 % against 2.1 % (fine).
 // Twice that step again (C = 0.8, cap 4 ms) fails on the coarse scene
 // (3.5 % against 2.4 %); the fine scene's spread is too wide to tell it
