@@ -68,6 +68,10 @@ set_tests_properties(water_arrangement PROPERTIES
 # (scripts/options_reference.py); this fails when the page is out of date.
 add_test(NAME docs_options_reference COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/options_reference.py --check --binary $<TARGET_FILE:mps2d> --doc ${PROJECT_SOURCE_DIR}/docs/scenes.md)
 set_tests_properties(docs_options_reference PROPERTIES LABELS unit TIMEOUT 60)
+# Every relative link of the README and docs/ names a file that exists and,
+# with #anchor, a heading of that page (scripts/check_doc_links.py).
+add_test(NAME docs_links COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_doc_links.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_links PROPERTIES LABELS unit TIMEOUT 60)
 
 # The XDMF as ParaView reads it, and scripts/render_frames.py, with Debian's
 # pvpython (skipped, exit 77, without it): tests/test_paraview.sh. About 10 s
