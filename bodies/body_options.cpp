@@ -58,6 +58,10 @@ void declareRigidBodyOptions(po::options_description& d, const std::string& p) {
   addOption<bool>(d, p, "lock_x", false, "", "no motion of the centre in x");
   addOption<bool>(d, p, "lock_y", false, "", "no motion of the centre in y");
   addOption<bool>(d, p, "lock_rotation", false, "", "no rotation");
+  addOption<double>(d, p, "release_time", 0.0, "s",
+                    "the body is held at its initial position and angle, at rest, over every step starting "
+                    "before this time (its hull force still computed and recorded), so that the lattice settles "
+                    "first; it moves from the first step starting at or after it (0: free from the start)");
   addOption<std::string>(d, p, "springs", "", "",
                          "linear springs 'ax ay bx by k L0; ...': anchor (world) [m], attachment (body frame, from "
                          "the centre) [m], stiffness [N/m per m of depth], rest length [m]");
@@ -116,6 +120,7 @@ BodySpec readRigidBodyOptions(const po::variables_map& vm, const OptionSource& s
   c.lock_x = getOption<bool>(vm, p, "lock_x");
   c.lock_y = getOption<bool>(vm, p, "lock_y");
   c.lock_rotation = getOption<bool>(vm, p, "lock_rotation");
+  c.release_time = nonNegative(vm, src, p, "release_time");
   for (const char* k : {"lock_x", "lock_y"})
     if (c.hinge && getOption<bool>(vm, p, k))
       badValue(src, joinKey(p, k), "true", "a hinged body's centre moves on a circle about the hinge; it cannot "
@@ -131,6 +136,10 @@ BodySpec readRigidBodyOptions(const po::variables_map& vm, const OptionSource& s
   mustBeZero("vx", c.lock_x, "must be 0 with lock_x = true");
   mustBeZero("vy", c.lock_y, "must be 0 with lock_y = true");
   mustBeZero("omega", c.lock_rotation, "must be 0 with lock_rotation = true");
+  const bool held = c.release_time > 0.0;
+  mustBeZero("vx", held, "a body held until release_time starts at rest; leave vx at 0");
+  mustBeZero("vy", held, "a body held until release_time starts at rest; leave vy at 0");
+  mustBeZero("omega", held, "a body held until release_time starts at rest; leave omega at 0");
 
   b.springs = parseSprings(getOption<std::string>(vm, p, "springs"), src, joinKey(p, "springs"));
   b.linear_damping = nonNegative(vm, src, p, "linear_damping");

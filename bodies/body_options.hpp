@@ -36,7 +36,7 @@ struct BodySpec {
 };
 
 /// Declares prefix.{model, x, y, width, height, angle, density, vx, vy,
-/// omega, hinge_x, hinge_y, lock_x, lock_y, lock_rotation, springs,
+/// omega, hinge_x, hinge_y, lock_x, lock_y, lock_rotation, release_time, springs,
 /// moorings, hold, linear_damping, angular_damping, wall_contact,
 /// contact_stiffness, contact_damping_ratio}.
 ///

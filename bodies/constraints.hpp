@@ -1,7 +1,21 @@
 #pragma once
 // Motion constraints of a rigid body (OpenFOAM sixDoF style: separate from
-// the model that finds the motion): a fixed hinge, and locks on x, y and
-// rotation. Both body models ask this class what motion is allowed.
+// the model that finds the motion): a fixed hinge, locks on x, y and
+// rotation, and a hold in time (release_time). Both body models ask this
+// class what motion is allowed.
+//
+// The hold. A new scene's lattice is not in equilibrium at t = 0: the
+// particle pressures of the first steps are the solver's transient, not the
+// hydrostatics (the number density of a fresh lattice next to a free surface
+// and the first pressure solves ring for a few tenths of a second), and a body
+// free from t = 0 takes that ringing as a load (a box in still water sank
+// 8 mm in 0.05 s, its hull force peaking near 4 times its weight). Particle
+// codes offer a settling phase with the body fixed before it is let go
+// (DualSPHysics' FtPause: the floating bodies are frozen for a warm-up time
+// at the start of the simulation). Here the
+// body is held at its initial state over every step that starts before
+// release_time; the models still compute and record its hydrodynamic load,
+// so the series shows the settling the body was spared.
 #include <optional>
 
 #include "core/floating_body.hpp"
@@ -11,6 +25,12 @@ namespace mps2d::bodies {
 struct ConstraintSpec {
   std::optional<Vec2> hinge;  ///< fixed point the body rotates about [m]
   bool lock_x = false, lock_y = false, lock_rotation = false;
+  /// The body is held at its initial state (at rest) over every step that
+  /// starts at t < release_time, and moves from the first step starting at
+  /// or after it: the release is on a step boundary, at most one time step
+  /// late (exact when release_time is a snapshot time, which the stepper
+  /// lands on). 0: free from the start [s].
+  double release_time = 0.0;
 };
 
 class MotionConstraints {
@@ -24,6 +44,8 @@ class MotionConstraints {
   const Vec2& hinge() const { return *spec_.hinge; }
   /// No motion allowed at all.
   bool fixed() const;
+  /// Held at rest over a step starting at t (t < release_time).
+  bool heldAt(double t) const { return t < spec_.release_time; }
 
   /// Centre of a hinged body at angle theta: h + R(theta) arm.
   Vec2 hingedCentre(double theta) const;

@@ -84,7 +84,10 @@ EquationOfMotionBody::EquationOfMotionBody(std::string name, RigidBody body, con
   body_.newStep();
 }
 
-void EquationOfMotionBody::beginStep(double /*time*/) { body_.newStep(); }
+void EquationOfMotionBody::beginStep(double time) {
+  body_.newStep();
+  held_ = constraints_.heldAt(time);
+}
 
 Load EquationOfMotionBody::hullLoad(const Particles& p, const Vec2& gravity) const {
   HullPressureSettings h = hull_;
@@ -234,8 +237,36 @@ void EquationOfMotionBody::endStep(BodyStepContext& ctx) {
     hydro_ = step_load;
   }
   have_load_ = true;
+  if (held_) {
+    holdStep(ctx);
+    return;
+  }
   advance(hydro_, ctx.gravity, ctx.time_new - ctx.dt, ctx.time_new);
   if (constraints_.hinged()) reaction_ = hingeReactionAt(body_.state(), hydro_, ctx.gravity);
+  body_.place(ctx.particles, ctx.dt);
+}
+
+// Held (constraints.hpp, header): the state stays at state0, at rest, and
+// neither eqs 14-15 nor the integrator are touched, so at release the
+// integrator's carried state (CVODE's reused step size, the explicit
+// schemes' last sub-step count) is that of a fresh one: the first released
+// step starts as the first step of a run does, from the held state, CVODE
+// from order 1 with its own initial step estimate. a^n of the added-mass
+// correction is the held body's acceleration, zero, so the first released
+// step solves (M + M_a) a = F + m g + F_r, as at t = 0 of a free run. The
+// force filter keeps filtering the hull load through the hold: at release it
+// carries the settled load rather than the transient of t = 0 (which is what
+// a release after settling is for); the series shows it throughout.
+void EquationOfMotionBody::holdStep(BodyStepContext& ctx) {
+  RigidState& s = body_.state();
+  s = body_.state0();
+  s.velocity = Vec2(0, 0);
+  s.angular_velocity = 0.0;
+  a_last_.setZero();
+  if (constraints_.hinged()) {
+    const Vec2 F_r = restraints_.empty() ? Vec2(0, 0) : restraints_.load(s).force;
+    reaction_ = bodies::hingeReaction(body_.mass(), Vec2(0, 0), hydro_.force, ctx.gravity, F_r);
+  }
   body_.place(ctx.particles, ctx.dt);
 }
 

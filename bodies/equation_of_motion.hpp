@@ -26,6 +26,11 @@
 //  4. places the particles rigidly at the new state (and writes the step's
 //     rigid acceleration to Particles::acc: the core extrapolates pressure
 //     onto dummies with dP/dn = rho (g - a).n).
+// Held (body.NAME.release_time, constraints.hpp): over a step starting
+// before release_time step 1 is taken (the load, filtered as usual, is
+// recorded), steps 2-3 are not: the body stays at its initial state, at
+// rest, and a hinged body's reaction is the whole hold, R = -F - m g - F_r.
+//
 // The integrator is any OdeIntegrator (integrators/registry.hpp), picked in
 // the scene by body.NAME.integrator.scheme.
 //
@@ -169,6 +174,9 @@ class EquationOfMotionBody final : public FloatingBody {
   AddedMass ma_;
   Eigen::Vector3d a_last_ = Eigen::Vector3d::Zero();  ///< a^n, updated by advance
   Eigen::Vector3d a_lag_ = Eigen::Vector3d::Zero();   ///< a^n of the step in progress
+  bool held_ = false;  ///< this step is held (set by beginStep from the time)
+
+  void holdStep(BodyStepContext& ctx);
 
   /// M_a in the world frame at the start-of-step angle, 3x3 over (x, y,
   /// theta), and the added inertia about the hinge (k x r).M_a (k x r) +

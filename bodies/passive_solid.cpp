@@ -17,7 +17,30 @@ PassiveSolidBody::PassiveSolidBody(std::string name, RigidBody body, const Const
   body_.newStep();
 }
 
-void PassiveSolidBody::beginStep(double /*time*/) { body_.newStep(); }
+void PassiveSolidBody::beginStep(double time) {
+  body_.newStep();
+  held_ = constraints_.heldAt(time);
+}
+
+// Held (constraints.hpp): the fluid step moved the body's particles as
+// water; they are put back at the held state, at rest, so the lattice
+// around them settles against a fixed solid. The load was measured as in a
+// free step. The acceleration place() writes is zero (v = v0), so its
+// low-pass holds no artefact of the hold at release: the body is at rest
+// then, and its filtered acceleration is the one of a body at rest.
+void PassiveSolidBody::holdStep(BodyStepContext& ctx) {
+  const RigidState& s0 = body_.state0();
+  RigidState& s1 = body_.state();
+  s1 = s0;
+  s1.velocity = Vec2(0, 0);
+  s1.angular_velocity = 0.0;
+  body_.place(ctx.particles, ctx.dt);
+  // A held hinged body: the force holding it, with a_c = 0.
+  if (constraints_.hinged()) {
+    const Vec2 F_r = restraints_.empty() ? Vec2(0, 0) : restraints_.load(s1).force;
+    reaction_ = bodies::hingeReaction(body_.mass(), Vec2(0, 0), hydro_.force, ctx.gravity, F_r);
+  }
+}
 
 void PassiveSolidBody::endStep(BodyStepContext& ctx) {
   const RigidState& s0 = body_.state0();
@@ -36,6 +59,10 @@ void PassiveSolidBody::endStep(BodyStepContext& ctx) {
   projection_loss_ = 0.5 * (m / static_cast<double>(idx.size()) * sum_u2 - m * fit.velocity.squaredNorm() -
                             I * omega_fit * omega_fit) /
                      dt;
+  if (held_) {
+    holdStep(ctx);
+    return;
+  }
 
   // 2. Constraints: a hinged body turns about the hinge only, omega =
   // sum (r_i - h) x u_i / sum |r_i - h|^2 (the latter on the rigid shape,

@@ -84,6 +84,9 @@ class PassiveSolidBody final : public FloatingBody {
   Load hydro_;
   Vec2 reaction_{0, 0};
   double projection_loss_ = 0.0;
+  bool held_ = false;  ///< this step is held (set by beginStep from the time)
+
+  void holdStep(BodyStepContext& ctx);
 };
 
 }  // namespace mps2d::bodies
