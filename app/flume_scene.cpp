@@ -44,6 +44,12 @@ void declareGauge(po::options_description& d, const std::string& pre) {
   addRequired<double>(d, pre, "x", "m", "position of the gauge");
   addOption<double>(d, pre, "datum", 0.0, "m",
                     "level the elevation is measured from; not given: the level the gauge reads at t = 0");
+  d.add_options()(joinKey(pre, "zero_at").c_str(), po::value<double>(),
+                  describe("the datum becomes the level the gauge reads at the first series row with t >= "
+                           "zero_at, once the lattice has settled; before then elevations are from the level "
+                           "of t = 0 (optional; not with datum)",
+                           "s")
+                      .c_str());
 }
 
 void declareProbe(po::options_description& d, const std::string& pre) {
@@ -132,6 +138,17 @@ void validate(const SceneDescription& d, const OptionSource& src) {
     getChoice(vm, src, pre, "rises_towards", {"+x", "-x"});
     absorberLength(d, src, pre);
   }
+  for (const auto& g : d.gauges) {
+    const std::string pre = "gauge." + g;
+    const auto z = vm.find(joinKey(pre, "zero_at")), dt = vm.find(joinKey(pre, "datum"));
+    if (z == vm.end()) continue;
+    const double t_z = z->second.as<double>();
+    if (!std::isfinite(t_z) || t_z < 0.0) badValue(src, joinKey(pre, "zero_at"), t_z, "must be a finite time >= 0");
+    if (dt != vm.end() && !dt->second.defaulted())
+      badValue(src, joinKey(pre, "zero_at"), t_z,
+               "measures the datum, and " + joinKey(pre, "datum") + " = " + std::to_string(dt->second.as<double>()) +
+                   " gives it: give one of the two");
+  }
   for (const auto& p : d.probes) {
     const std::string pre = "probe." + p;
     getInRange<int>(vm, src, pre, "order", 0, 1);
@@ -179,6 +196,7 @@ void addInstruments(const SceneDescription& d, BuiltScene& out) {
     const auto it = vm.find(joinKey(pre, "datum"));
     gauge.setDatum(it != vm.end() && !it->second.defaulted() ? it->second.as<double>()
                                                               : gauge.level(out.sim->particles()));
+    if (const auto z = vm.find(joinKey(pre, "zero_at")); z != vm.end()) gauge.setZeroTime(z->second.as<double>());
     out.gauges.push_back(gauge);
   }
   for (const auto& p : d.probes) {

@@ -51,7 +51,8 @@ double absorberLength(const SceneDescription& d, const OptionSource& src, const 
 double maxWavemakerExcursion(const SceneDescription& d);
 
 /// After the Simulation is made: the absorbers as forcings, the gauges
-/// (datum: given, or the level each reads at t = 0) and the probes.
+/// (datum: given, or the level each reads at t = 0, and with zero_at the
+/// time the runner re-reads it, WaveGauge::zeroIfDue) and the probes.
 void addInstruments(const SceneDescription& d, BuiltScene& out);
 
 /// What the flume sections resolve to, one sentence each, for the user at the

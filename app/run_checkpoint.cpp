@@ -183,6 +183,13 @@ SceneDescription resumeScene(const std::string& scene_file, const fs::path& wher
   return parseScene(st.text, st.path, sets);
 }
 
+namespace {
+
+/// "run.gauge.NAME.FIELD": the checkpoint field of a gauge's zeroing.
+std::string gaugeKey(const WaveGauge& g, const char* field) { return "run.gauge." + g.name() + "." + field; }
+
+}  // namespace
+
 RunCheckpointer::RunCheckpointer(const SceneDescription& d, const fs::path& outdir, std::vector<std::string> overrides)
     : path_(checkpointPath(outdir, d.output.stem)), scene_path_(d.path), scene_text_(d.text),
       options_(optionsText(d)), overrides_(std::move(overrides)), interval_(d.output.checkpoint_interval),
@@ -226,10 +233,14 @@ Checkpoint RunCheckpointer::load() const {
   return c;
 }
 
-RunLoopState RunCheckpointer::restore(const Checkpoint& c, Simulation& sim, const std::string& command_line) {
+RunLoopState RunCheckpointer::restore(const Checkpoint& c, Simulation& sim, std::vector<WaveGauge>& gauges,
+                                      const std::string& command_line) {
   RunLoopState s;
   try {
     sim.restoreState(c);
+    for (auto& g : gauges)
+      if (g.zeroes())
+        g.restoreZeroing(c.getScalar<double>(gaugeKey(g, "datum")), c.getScalar<std::int8_t>(gaugeKey(g, "zeroed")) != 0);
     s.next_snapshot = c.getScalar<double>("run.next_snapshot");
     s.cg_iterations = static_cast<long>(c.getScalar<std::int64_t>("run.cg_iterations"));
     s.wall_seconds = c.getScalar<double>("run.wall_seconds");
@@ -250,7 +261,8 @@ bool RunCheckpointer::due(double sim_time, double wall_now) const {
   return (interval_ > 0 && sim_time >= next_sim_ * (1 - 1e-12)) || (wall_interval_ > 0 && wall_now >= next_wall_);
 }
 
-void RunCheckpointer::write(const Simulation& sim, RunWriter& out, RunLoopState& s, double wall_now) {
+void RunCheckpointer::write(const Simulation& sim, const std::vector<WaveGauge>& gauges, RunWriter& out,
+                            RunLoopState& s, double wall_now) {
   out.flush();  // the output on disk holds at least what the checkpoint says
   s.series_rows = out.seriesRows();
   s.snapshots = out.snapshotCount();
@@ -267,6 +279,11 @@ void RunCheckpointer::write(const Simulation& sim, RunWriter& out, RunLoopState&
   c.putScalar<std::uint64_t>("run.series_rows", s.series_rows);
   c.putScalar<std::uint64_t>("run.snapshots", s.snapshots);
   c.putString("run.resume_log", s.resume_log);
+  for (const auto& g : gauges)
+    if (g.zeroes()) {
+      c.putScalar<double>(gaugeKey(g, "datum"), g.datum());
+      c.putScalar<std::int8_t>(gaugeKey(g, "zeroed"), g.zeroed() ? 1 : 0);
+    }
   sim.saveState(c);
   c.write(path_);
   while (interval_ > 0 && next_sim_ <= sim.time() * (1 + 1e-12)) next_sim_ += interval_;

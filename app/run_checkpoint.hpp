@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/checkpoint.hpp"
+#include "core/sampling.hpp"
 #include "core/simulation.hpp"
 #include "scene.hpp"
 
@@ -78,17 +79,24 @@ class RunCheckpointer {
   /// scene, options and thread count. Throws InputError (exit 2) naming the
   /// file and what differs, or why the file cannot be used.
   Checkpoint load() const;
-  /// Restores the Simulation (built from the same scene) and returns the
-  /// loop state, with this resume appended to resume_log.
-  RunLoopState restore(const Checkpoint& c, Simulation& sim, const std::string& command_line);
+  /// Restores the Simulation (built from the same scene) and the datums of
+  /// the gauges with a zeroing time, and returns the loop state, with this
+  /// resume appended to resume_log.
+  RunLoopState restore(const Checkpoint& c, Simulation& sim, std::vector<WaveGauge>& gauges,
+                       const std::string& command_line);
 
   /// True when an interval (simulated or wall-clock) has passed since the
   /// last checkpoint; never changes the steps, only when a checkpoint is taken.
   bool due(double sim_time, double wall_now) const;
   /// Flushes `out`, records its row and snapshot counts in `s` and writes
   /// the checkpoint atomically. s.wall_seconds is the time of the earlier
-  /// segments; the checkpoint adds this segment's.
-  void write(const Simulation& sim, RunWriter& out, RunLoopState& s, double wall_now);
+  /// segments; the checkpoint adds this segment's. Each gauge with a zeroing
+  /// time (gauge.NAME.zero_at) writes "run.gauge.NAME.datum" [m] and
+  /// "run.gauge.NAME.zeroed" (1: the datum has been measured, 0: it is
+  /// still the level of t = 0): a datum measured before the checkpoint
+  /// cannot be measured again after a resume.
+  void write(const Simulation& sim, const std::vector<WaveGauge>& gauges, RunWriter& out, RunLoopState& s,
+             double wall_now);
   /// Removes the checkpoint (the run completed; nothing is left to resume).
   void remove() const;
 

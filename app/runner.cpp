@@ -147,6 +147,12 @@ KindCounts countKinds(const Particles& p) {
           double(p.count(Kind::Body))};
 }
 
+/// Gauges with a zeroing time re-read their datum at the first row with
+/// t >= zero_at, before that row's elevation (core/sampling.hpp).
+void zeroGauges(BuiltScene& built, double t) {
+  for (auto& g : built.gauges) g.zeroIfDue(built.sim->particles(), t);
+}
+
 std::vector<double> seriesRow(const BuiltScene& built, const StepReport& r, const KindCounts& kc) {
   const Simulation& sim = *built.sim;
   const auto e = fluidEnergies(sim.particles(), sim.settings().l0, sim.settings().gravity);
@@ -413,7 +419,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   auto snapshotTime = [interval](long k) { return decimalTime(double(k) * interval); };
   RunLoopState loop;
   loop.next_snapshot = snapshotTime(1);
-  if (ctl.resume) loop = checkpoint.restore(resume_from, sim, ctl.command_line);
+  if (ctl.resume) loop = checkpoint.restore(resume_from, sim, built.gauges, ctl.command_line);
 
   const std::vector<SeriesColumn> layout = seriesLayout(d, built);
   RunWriter out = ctl.resume ? reopenOutput(outdir, d.output.stem, seriesColumns(layout), loop)
@@ -432,7 +438,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   bool checkpoint_at_end = false;  // a checkpoint of the state the run stopped in
   auto takeCheckpoint = [&] {
     loop.cg_iterations = sum.cg_iterations;
-    checkpoint.write(sim, out, loop, omp_get_wtime());
+    checkpoint.write(sim, built.gauges, out, loop, omp_get_wtime());
     checkpoint_at_end = true;
   };
   Progress progress(ctl.progress, sim.time(), sim.stepCount(), sim.particles().size());
@@ -447,6 +453,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   auto writePending = [&] {
     if (pending.row) {
       pending.row = false;  // appendSeries takes the row before it can fail
+      zeroGauges(built, sim.time());
       out.appendSeries(seriesRow(built, last, counts));
     }
     if (pending.snapshot) {
@@ -472,6 +479,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   bool stepping = false;  // a checkpoint of the state is worth writing (a resume would continue from it)
   try {
     if (!ctl.resume) {
+      zeroGauges(built, sim.time());
       out.appendSeries(seriesRow(built, initialReport(sim), counts));  // row 0: t = 0
       out.writeSnapshot(sim.time(), 0, sim.particles());
     }

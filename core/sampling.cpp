@@ -78,6 +78,12 @@ double freeSurfaceLevel(const Particles& p, const SurfaceKernel& k, double x) {
 
 WaveGauge::WaveGauge(std::string name, double x, SurfaceKernel k) : name_(std::move(name)), x_(x), k_(k) {}
 
+void WaveGauge::zeroIfDue(const Particles& p, double t) {
+  if (!zero_at_ || zeroed_ || t < *zero_at_) return;
+  datum_ = level(p);
+  zeroed_ = true;
+}
+
 namespace {
 // The probe of the header over the fluid particles `each` visits (in
 // increasing index, so the sums and the answer do not depend on how the

@@ -44,6 +44,7 @@
 // Cost: one pass over the particles per gauge or probe per evaluation to
 // pick the column's particles, then work on those only.
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,13 @@ double freeSurfaceLevel(const Particles& p, const SurfaceKernel& k, double x);
 /// A wave gauge at x. The series value is the elevation eta = level - datum
 /// [m]; the datum defaults to the level the gauge reads at construction
 /// (the still-water level of the initial lattice), or is given.
+///
+/// Zeroing (gauge.NAME.zero_at): a fresh lattice settles over the first
+/// tenths of a second (its top rows sink by a fraction of l0 as the pressure
+/// field forms), so a datum read at t = 0 leaves the settled level a few
+/// millimetres below zero for the whole run. With a zeroing time t_z the
+/// datum is re-read once, at the first series row with t >= t_z (the runner
+/// calls zeroIfDue before each row); until then the datum of t = 0 stands.
 class WaveGauge {
  public:
   WaveGauge(std::string name, double x, SurfaceKernel k);
@@ -88,11 +96,27 @@ class WaveGauge {
   void setDatum(double y) { datum_ = y; }
   double datum() const { return datum_; }
 
+  /// Re-read the datum at the first row with t >= t_z (t_z >= 0).
+  void setZeroTime(double t_z) { zero_at_ = t_z; }
+  bool zeroes() const { return zero_at_.has_value(); }
+  double zeroTime() const { return zero_at_.value_or(0.0); }
+  /// The datum has been re-read (always false without a zeroing time).
+  bool zeroed() const { return zeroed_; }
+  /// With a zeroing time not yet passed and t >= t_z: datum <- level now.
+  void zeroIfDue(const Particles& p, double t);
+  /// Checkpoints: the datum and whether it has been re-read.
+  void restoreZeroing(double datum, bool zeroed) {
+    datum_ = datum;
+    zeroed_ = zeroed;
+  }
+
  private:
   std::string name_;
   double x_;
   SurfaceKernel k_;
   double datum_ = 0.0;
+  std::optional<double> zero_at_;
+  bool zeroed_ = false;
 };
 
 struct ProbeSettings {
