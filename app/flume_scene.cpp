@@ -108,6 +108,16 @@ double absorberLength(const SceneDescription& d, const OptionSource& src, const 
   return defaultAbsorberLength(T, h, std::abs(d.sim.gravity.y()));
 }
 
+namespace {
+
+std::string fmtValue(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
 void validate(const SceneDescription& d, const OptionSource& src) {
   const auto& vm = d.vm;
   const double l0 = d.sim.l0;
@@ -146,7 +156,7 @@ void validate(const SceneDescription& d, const OptionSource& src) {
     if (!std::isfinite(t_z) || t_z < 0.0) badValue(src, joinKey(pre, "zero_at"), t_z, "must be a finite time >= 0");
     if (dt != vm.end() && !dt->second.defaulted())
       badValue(src, joinKey(pre, "zero_at"), t_z,
-               "measures the datum, and " + joinKey(pre, "datum") + " = " + std::to_string(dt->second.as<double>()) +
+               "measures the datum, and " + joinKey(pre, "datum") + fmtValue(" = %.9g", dt->second.as<double>()) +
                    " gives it: give one of the two");
   }
   for (const auto& p : d.probes) {

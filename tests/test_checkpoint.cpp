@@ -15,7 +15,9 @@
 // equation_of_motion with symplectic_euler, rk4, cvode_adams, cvode_bdf
 // (the last also with a mooring spring and dampers, a state-dependent load
 // inside the right-hand side; and with the body-wall contact, mid-contact at
-// the stop), the passive solid moored, and with the Courant time step.
+// the stop), the passive solid moored, and with the Courant time step; a
+// body held until release_time and a gauge zeroed at zero_at, stopped after
+// and before them.
 //
 // Also: refusals (another scene, other options, another build, another
 // thread count, missing/corrupt/truncated checkpoint, missing output file),
@@ -154,6 +156,17 @@ INSTANTIATE_TEST_SUITE_P(
     EveryModelAndIntegrator, ResumeBitIdentical,
     ::testing::Values(
         Case{"passive_solid", {"body.barge.model=passive_solid"}},
+        // Stopped after the release (t = 0.04 s) and the gauge's zeroing
+        // (0.03 s): the measured datum comes from the checkpoint. Added mass
+        // and force filter on: their state at release must resume too.
+        Case{"release_and_zero_at_passed",
+             {"body.barge.model=equation_of_motion", "body.barge.integrator.scheme=cvode_bdf",
+              "body.barge.release_time=0.04", "body.barge.added_mass=estimate", "body.barge.force_filter=0.01",
+              "gauge.g.x=0.2", "gauge.g.zero_at=0.03"}},
+        // Stopped while held and before the zeroing (both at 0.06 s).
+        Case{"release_and_zero_at_pending",
+             {"body.barge.model=passive_solid", "body.barge.release_time=0.06", "gauge.g.x=0.2",
+              "gauge.g.zero_at=0.06"}},
         // Compressed datasets (shuffle + deflate) cut back and continued.
         Case{"passive_solid_compressed", {"body.barge.model=passive_solid", "output.compression=4"}},
         Case{"eom_symplectic_euler",
