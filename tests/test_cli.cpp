@@ -246,8 +246,10 @@ TEST_F(CliTest, OptionsListsEveryKey) {
                             "[gauge.g5]\nx = 5.0\n[probe.bed5]\nx = 5.0\ny = 0.0\n"
                             "[wavemaker.paddle]\nx = -0.16\nwidth = 0.16\nheight = 1.32\nperiod = 1.285\n";
   scenes.push_back(mps2d::parseScene(flume + "stroke = 0.1\n[absorber.end]\nx_end = 12.0\nlength = 2.5\n", "flume_a.ini"));
-  scenes.push_back(mps2d::parseScene(flume + "wave_height = 0.1\ndepth = 0.8\n[absorber.end]\nx_end = 12.0\n",
-                                     "flume_b.ini"));
+  // The second also has a gauge zeroed after settling (zero_at has no default).
+  scenes.push_back(mps2d::parseScene(
+      flume + "wave_height = 0.1\ndepth = 0.8\n[absorber.end]\nx_end = 12.0\n[gauge.z]\nx = 6.0\nzero_at = 0.5\n",
+      "flume_b.ini"));
 
   std::map<std::string, std::set<std::string>> parsed;  // group -> keys, over every scene
   std::set<std::string> default_checked;
