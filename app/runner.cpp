@@ -403,6 +403,118 @@ void closeOutput(RunWriter& out, const RunSummary& sum, const RunControl& ctl) {
 
 }  // namespace
 
+/// The loop of a run over one built scene (Fig. 4's step, repeated): the
+/// state it carries between steps, the outputs it owes for the step just
+/// taken, and the checkpoints.
+class RunLoop {
+ public:
+  RunLoop(const SceneDescription& d, const RunControl& ctl, const std::filesystem::path& outdir, BuiltScene& built,
+          RunWriter& out, RunCheckpointer& checkpoint, RunLoopState& loop, RunSummary& sum)
+      : d_(d), ctl_(ctl), outdir_(outdir), built_(built), sim_(*built.sim), out_(out), checkpoint_(checkpoint), loop_(loop),
+        sum_(sum), counts_(countKinds(sim_.particles())),
+        interval_(d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time),
+        progress_(ctl.progress, sim_.time(), sim_.stepCount(), sim_.particles().size()) {}
+
+  /// Row 0 and snapshot 0 of a new run, then steps to the end time, each
+  /// step's outputs written and checkpoints taken when due. Throws what a
+  /// step or a write throws, and RunInterrupted when asked to stop.
+  void run() {
+    if (!ctl_.resume) {
+      zeroGauges(built_, sim_.time());
+      out_.appendSeries(seriesRow(built_, initialReport(sim_), counts_));  // row 0: t = 0
+      out_.writeSnapshot(sim_.time(), 0, sim_.particles());
+    }
+    stepping_ = true;
+    while (sim_.time() < d_.end_time) {
+      checkpoint_at_end_ = false;
+      if (ctl_.stop && ctl_.stop->load()) {
+        takeCheckpoint();
+        throw RunInterrupted(interruptionText(ctl_, sim_, checkpoint_.path(), outdir_));
+      }
+      const double target = std::min(loop_.next_snapshot, d_.end_time);
+      last_ = stepOrFail(sim_, target);
+      sum_.cg_iterations += last_.pressure.iterations;
+      if (!d_.sim.time.adaptive) noteFixedStepCourant(sim_, last_, d_.sim, sum_);
+      const bool at_snapshot = sim_.time() == target;
+      pending_ = {last_.step % d_.output.series_every == 0 || at_snapshot, at_snapshot};
+      writePending();
+      if (checkpoint_.due(sim_.time(), omp_get_wtime())) takeCheckpoint();
+      if (ctl_.on_step) ctl_.on_step(sim_, last_);
+      progress_.update(last_, d_.end_time);
+    }
+  }
+
+  /// After a failed write: the step's outputs completed, then a checkpoint
+  /// of the loop's state after the whole step.
+  void checkpointAfterFailure() {
+    writePending();
+    takeCheckpoint();
+  }
+  bool& checkpointAtEnd() { return checkpoint_at_end_; }
+  /// A checkpoint of the state is worth writing (a resume would continue from it).
+  bool stepping() const { return stepping_; }
+
+ private:
+  // Snapshot k at k * interval (read back from 15 significant digits, so the
+  // time 0.3 is the double 0.3 and not 3 * 0.1, and an interval of
+  // 0.09999999999999999 gives 0.1 from snapshot 1 on), and the end time.
+  // Simulation::step lands on each exactly, with whole steps of at least half
+  // the nominal one (TimeSettings).
+  double snapshotTime(long k) const { return decimalTime(double(k) * interval_); }
+
+  void takeCheckpoint() {
+    loop_.cg_iterations = sum_.cg_iterations;
+    checkpoint_.write(sim_, built_.gauges, out_, loop_, omp_get_wtime());
+    checkpoint_at_end_ = true;
+  }
+
+  // The outputs of the step just taken, written in order. A write that fails
+  // leaves the rest pending; the checkpoint after a failure first completes
+  // them, so that it holds the loop's state after the whole step.
+  void writePending() {
+    if (pending_.row) {
+      pending_.row = false;  // appendSeries takes the row before it can fail
+      zeroGauges(built_, sim_.time());
+      out_.appendSeries(seriesRow(built_, last_, counts_));
+    }
+    if (pending_.snapshot) {
+      const std::size_t had = out_.snapshotCount();
+      try {
+        out_.writeSnapshot(sim_.time(), last_.step, sim_.particles());
+      } catch (const std::runtime_error&) {
+        if (out_.snapshotCount() > had) snapshotDone();  // written, its flush failed
+        throw;
+      }
+      snapshotDone();
+    }
+  }
+
+  void snapshotDone() {
+    pending_.snapshot = false;
+    double& next = loop_.next_snapshot;  // a checkpoint carries it
+    while (next <= sim_.time()) next = snapshotTime(std::lround(next / interval_) + 1);
+  }
+
+  const SceneDescription& d_;
+  const RunControl& ctl_;
+  const std::filesystem::path& outdir_;
+  BuiltScene& built_;
+  Simulation& sim_;
+  RunWriter& out_;
+  RunCheckpointer& checkpoint_;
+  RunLoopState& loop_;
+  RunSummary& sum_;
+  const KindCounts counts_;
+  const double interval_;
+  Progress progress_;
+  StepReport last_;
+  struct {
+    bool row = false, snapshot = false;
+  } pending_;
+  bool checkpoint_at_end_ = false;  ///< a checkpoint of the state the run stopped in
+  bool stepping_ = false;
+};
+
 RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outdir, const RunControl& ctl) {
   RunSummary sum;
   RunCheckpointer checkpoint(d, outdir, ctl.overrides);
@@ -410,15 +522,9 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   BuiltScene built = buildScene(d, ctl.stop);  // input errors and interruptions surface here, before any output is made
   Simulation& sim = *built.sim;
   sum.particles = sim.particles().size();
-  // Output times: snapshot k at k * interval (read back from 15 significant
-  // digits, so the time 0.3 is the double 0.3 and not 3 * 0.1, and an
-  // interval of 0.09999999999999999 gives 0.1 from snapshot 1 on), and the
-  // end time. Simulation::step lands on each exactly, with whole steps of at
-  // least half the nominal one (TimeSettings).
-  const double interval = d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time;
-  auto snapshotTime = [interval](long k) { return decimalTime(double(k) * interval); };
   RunLoopState loop;
-  loop.next_snapshot = snapshotTime(1);
+  const double interval = d.output.snapshot_interval > 0 ? d.output.snapshot_interval : d.end_time;
+  loop.next_snapshot = decimalTime(interval);
   if (ctl.resume) loop = checkpoint.restore(resume_from, sim, built.gauges, ctl.command_line);
 
   const std::vector<SeriesColumn> layout = seriesLayout(d, built);
@@ -433,74 +539,12 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   sum.csv = out.csvPath();
 
   const double t0 = omp_get_wtime();
-  const KindCounts counts = countKinds(sim.particles());
   sum.cg_iterations = loop.cg_iterations;
-  bool checkpoint_at_end = false;  // a checkpoint of the state the run stopped in
-  auto takeCheckpoint = [&] {
-    loop.cg_iterations = sum.cg_iterations;
-    checkpoint.write(sim, built.gauges, out, loop, omp_get_wtime());
-    checkpoint_at_end = true;
-  };
-  Progress progress(ctl.progress, sim.time(), sim.stepCount(), sim.particles().size());
-  double& next_snapshot = loop.next_snapshot;  // a checkpoint carries it
-  StepReport last;
-  // The outputs of the step just taken, written in order. A write that fails
-  // leaves the rest pending; the checkpoint after a failure first completes
-  // them, so that it holds the loop's state after the whole step.
-  struct {
-    bool row = false, snapshot = false;
-  } pending;
-  auto writePending = [&] {
-    if (pending.row) {
-      pending.row = false;  // appendSeries takes the row before it can fail
-      zeroGauges(built, sim.time());
-      out.appendSeries(seriesRow(built, last, counts));
-    }
-    if (pending.snapshot) {
-      const std::size_t had = out.snapshotCount();
-      auto done = [&] {
-        pending.snapshot = false;
-        while (next_snapshot <= sim.time()) next_snapshot = snapshotTime(std::lround(next_snapshot / interval) + 1);
-      };
-      try {
-        out.writeSnapshot(sim.time(), last.step, sim.particles());
-      } catch (const std::runtime_error&) {
-        if (out.snapshotCount() > had) done();  // written, its flush failed
-        throw;
-      }
-      done();
-    }
-  };
-  auto checkpointAfterFailure = [&] {
-    writePending();
-    takeCheckpoint();
-  };
-  Ending ending{out, sim, ctl, checkpoint.path(), outdir, checkpointAfterFailure, checkpoint_at_end};
-  bool stepping = false;  // a checkpoint of the state is worth writing (a resume would continue from it)
+  RunLoop run(d, ctl, outdir, built, out, checkpoint, loop, sum);
+  Ending ending{out, sim, ctl, checkpoint.path(), outdir, [&run] { run.checkpointAfterFailure(); },
+                run.checkpointAtEnd()};
   try {
-    if (!ctl.resume) {
-      zeroGauges(built, sim.time());
-      out.appendSeries(seriesRow(built, initialReport(sim), counts));  // row 0: t = 0
-      out.writeSnapshot(sim.time(), 0, sim.particles());
-    }
-    stepping = true;
-    while (sim.time() < d.end_time) {
-      checkpoint_at_end = false;
-      if (ctl.stop && ctl.stop->load()) {
-        takeCheckpoint();
-        throw RunInterrupted(interruptionText(ctl, sim, checkpoint.path(), outdir));
-      }
-      const double target = std::min(next_snapshot, d.end_time);
-      last = stepOrFail(sim, target);
-      sum.cg_iterations += last.pressure.iterations;
-      if (!d.sim.time.adaptive) noteFixedStepCourant(sim, last, d.sim, sum);
-      const bool at_snapshot = sim.time() == target;
-      pending = {last.step % d.output.series_every == 0 || at_snapshot, at_snapshot};
-      writePending();
-      if (checkpoint.due(sim.time(), omp_get_wtime())) takeCheckpoint();
-      if (ctl.on_step) ctl.on_step(sim, last);
-      progress.update(last, d.end_time);
-    }
+    run.run();
     out.setAttribute("status", "completed");
     sum.completed = true;
     checkpoint.remove();
@@ -516,7 +560,7 @@ RunSummary runScene(const SceneDescription& d, const std::filesystem::path& outd
   } catch (const std::exception& e) {
     // Writing the results failed (a full disk, a lost device): the
     // simulation is sound, so keep what can be kept and make it resumable.
-    sum.failure = salvage(ending, e.what(), stepping);
+    sum.failure = salvage(ending, e.what(), run.stepping());
     noteFailure(sum, FailureCheck::OutputWrite, sim.time(), sim.stepCount());
   }
   sum.steps = sim.stepCount();
