@@ -125,103 +125,115 @@ void EquationOfMotionBody::advance(const Load& hydro, const Vec2& gravity, doubl
     constraints_.enforce(s, s0);
     return;
   }
-  const double m = body_.mass(), I = body_.inertia();
   a_lag_ = a_last_;
-  if (constraints_.hinged()) {
-    // One coordinate, theta, about the fixed hinge.
-    const Vec2 h = constraints_.hinge();
-    const double M_h = hydro.momentAbout(s0.centre, h);  // frozen with the fluid force
-    auto stateAt = [&](double theta, double omega) {
-      RigidState st;
-      st.angle = theta;
-      st.angular_velocity = omega;
-      st.centre = constraints_.hingedCentre(theta);
-      st.velocity = rotationVelocity(omega, st.centre - h);
-      return st;
-    };
-    const integrators::Rhs f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& yd) {
-      yd[0] = y[1];
-      yd[1] = hingedAlpha(stateAt(y[0], y[1]), M_h, gravity);
-    };
-    y_.resize(2);
-    y_ << s0.angle, s0.angular_velocity;
-    integrator_->advance(f, t0, t1, y_);
-    s = stateAt(y_[0], y_[1]);
-  } else {
-    // Free body, y = [x, y, theta, vx, vy, omega]: the loads at a state are
-    // the frozen fluid force plus the restraints there.
-    auto loadsAt = [&](const Eigen::VectorXd& y) {
-      Load total = hydro;
-      if (!restraints_.empty()) {
-        RigidState st;
-        st.centre = Vec2(y[0], y[1]);
-        st.angle = y[2];
-        st.velocity = Vec2(y[3], y[4]);
-        st.angular_velocity = y[5];
-        total += restraints_.load(st);
-      }
-      return total;
-    };
-    integrators::Rhs f;
-    Eigen::Matrix3d Ainv;
-    Eigen::Vector3d lag;
-    bool locked[3] = {false, false, false};
-    if (ma_.any()) {
-      // (M + M_a) a = F + m g + F_r + M_a a^n (header), a locked coordinate
-      // out of the system (its row and column: a = 0 there, and M_a couples
-      // nothing through it). The matrix is frozen with F, so it is inverted
-      // once a step.
-      const Eigen::Matrix3d Ma = worldAddedMass();
-      Eigen::Matrix3d A = Ma;
-      A(0, 0) += m;
-      A(1, 1) += m;
-      A(2, 2) += I;
-      lag = Ma * a_lag_;
-      locked[0] = constraints_.spec().lock_x;
-      locked[1] = constraints_.spec().lock_y;
-      locked[2] = constraints_.spec().lock_rotation;
-      for (int k = 0; k < 3; ++k)
-        if (locked[k]) {
-          A.row(k).setZero();
-          A.col(k).setZero();
-          A(k, k) = 1.0;
-          lag[k] = 0.0;
-        }
-      Ainv = A.inverse();
-      f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& yd) {
-        const Load total = loadsAt(y);
-        const Vec2 Fg = total.force + m * gravity;  // eq 14's loads
-        Eigen::Vector3d b(Fg.x(), Fg.y(), total.moment);
-        for (int k = 0; k < 3; ++k)
-          if (locked[k]) b[k] = 0.0;
-        const Eigen::Vector3d acc = Ainv * (b + lag);
-        Vec2 a(acc[0], acc[1]);
-        double alpha = acc[2];
-        constraints_.projectAcceleration(a, alpha);
-        yd << y[3], y[4], y[5], a.x(), a.y(), alpha;
-      };
-    } else {
-      f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& yd) {
-        const Load total = loadsAt(y);
-        Vec2 a = total.force / m + gravity;  // eq 14
-        double alpha = total.moment / I;     // eq 15
-        constraints_.projectAcceleration(a, alpha);
-        yd << y[3], y[4], y[5], a.x(), a.y(), alpha;
-      };
-    }
-    y_.resize(6);
-    y_ << s0.centre.x(), s0.centre.y(), s0.angle, s0.velocity.x(), s0.velocity.y(), s0.angular_velocity;
-    integrator_->advance(f, t0, t1, y_);
-    s.centre = Vec2(y_[0], y_[1]);
-    s.angle = y_[2];
-    s.velocity = Vec2(y_[3], y_[4]);
-    s.angular_velocity = y_[5];
-  }
+  if (constraints_.hinged())
+    advanceHinged(hydro, gravity, t0, t1, s0, s);
+  else
+    advanceFree(hydro, gravity, t0, t1, s0, s);
   constraints_.enforce(s, s0);  // locked coordinates exactly at their values
   if (ma_.any() && t1 > t0) {
     const Vec2 a = (s.velocity - s0.velocity) / (t1 - t0);
     a_last_ << a.x(), a.y(), (s.angular_velocity - s0.angular_velocity) / (t1 - t0);
   }
+}
+
+void EquationOfMotionBody::advanceHinged(const Load& hydro, const Vec2& gravity, double t0, double t1,
+                                         const RigidState& s0, RigidState& s) {
+  // One coordinate, theta, about the fixed hinge.
+  const Vec2 h = constraints_.hinge();
+  const double M_h = hydro.momentAbout(s0.centre, h);  // frozen with the fluid force
+  auto stateAt = [&](double theta, double omega) {
+    RigidState st;
+    st.angle = theta;
+    st.angular_velocity = omega;
+    st.centre = constraints_.hingedCentre(theta);
+    st.velocity = rotationVelocity(omega, st.centre - h);
+    return st;
+  };
+  const integrators::Rhs f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& yd) {
+    yd[0] = y[1];
+    yd[1] = hingedAlpha(stateAt(y[0], y[1]), M_h, gravity);
+  };
+  y_.resize(2);
+  y_ << s0.angle, s0.angular_velocity;
+  integrator_->advance(f, t0, t1, y_);
+  s = stateAt(y_[0], y_[1]);
+}
+
+EquationOfMotionBody::AddedMassSystem EquationOfMotionBody::addedMassSystem() const {
+  // (M + M_a) a = F + m g + F_r + M_a a^n (header), a locked coordinate out
+  // of the system (its row and column: a = 0 there, and M_a couples nothing
+  // through it). The matrix is frozen with F, so it is inverted once a step.
+  AddedMassSystem sys;
+  const Eigen::Matrix3d Ma = worldAddedMass();
+  Eigen::Matrix3d A = Ma;
+  A(0, 0) += body_.mass();
+  A(1, 1) += body_.mass();
+  A(2, 2) += body_.inertia();
+  sys.lag = Ma * a_lag_;
+  sys.locked[0] = constraints_.spec().lock_x;
+  sys.locked[1] = constraints_.spec().lock_y;
+  sys.locked[2] = constraints_.spec().lock_rotation;
+  for (int k = 0; k < 3; ++k)
+    if (sys.locked[k]) {
+      A.row(k).setZero();
+      A.col(k).setZero();
+      A(k, k) = 1.0;
+      sys.lag[k] = 0.0;
+    }
+  sys.Ainv = A.inverse();
+  return sys;
+}
+
+void EquationOfMotionBody::advanceFree(const Load& hydro, const Vec2& gravity, double t0, double t1,
+                                       const RigidState& s0, RigidState& s) {
+  const double m = body_.mass(), I = body_.inertia();
+  // y = [x, y, theta, vx, vy, omega]: the loads at a state are the frozen
+  // fluid force plus the restraints there.
+  auto loadsAt = [&](const Eigen::VectorXd& y) {
+    Load total = hydro;
+    if (!restraints_.empty()) {
+      RigidState st;
+      st.centre = Vec2(y[0], y[1]);
+      st.angle = y[2];
+      st.velocity = Vec2(y[3], y[4]);
+      st.angular_velocity = y[5];
+      total += restraints_.load(st);
+    }
+    return total;
+  };
+  integrators::Rhs f;
+  AddedMassSystem sys;
+  if (ma_.any()) {
+    sys = addedMassSystem();
+    f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& yd) {
+      const Load total = loadsAt(y);
+      const Vec2 Fg = total.force + m * gravity;  // eq 14's loads
+      Eigen::Vector3d b(Fg.x(), Fg.y(), total.moment);
+      for (int k = 0; k < 3; ++k)
+        if (sys.locked[k]) b[k] = 0.0;
+      const Eigen::Vector3d acc = sys.Ainv * (b + sys.lag);
+      Vec2 a(acc[0], acc[1]);
+      double alpha = acc[2];
+      constraints_.projectAcceleration(a, alpha);
+      yd << y[3], y[4], y[5], a.x(), a.y(), alpha;
+    };
+  } else {
+    f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& yd) {
+      const Load total = loadsAt(y);
+      Vec2 a = total.force / m + gravity;  // eq 14
+      double alpha = total.moment / I;     // eq 15
+      constraints_.projectAcceleration(a, alpha);
+      yd << y[3], y[4], y[5], a.x(), a.y(), alpha;
+    };
+  }
+  y_.resize(6);
+  y_ << s0.centre.x(), s0.centre.y(), s0.angle, s0.velocity.x(), s0.velocity.y(), s0.angular_velocity;
+  integrator_->advance(f, t0, t1, y_);
+  s.centre = Vec2(y_[0], y_[1]);
+  s.angle = y_[2];
+  s.velocity = Vec2(y_[3], y_[4]);
+  s.angular_velocity = y_[5];
 }
 
 void EquationOfMotionBody::endStep(BodyStepContext& ctx) {

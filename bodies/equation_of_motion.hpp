@@ -159,6 +159,20 @@ class EquationOfMotionBody final : public FloatingBody {
   const Eigen::Vector3d& lastAcceleration() const { return a_last_; }
 
  private:
+  /// advance() about a fixed hinge (one coordinate) and for a free body
+  /// (three, with the locks); both from s0 into s.
+  void advanceHinged(const Load& hydro, const Vec2& gravity, double t0, double t1, const RigidState& s0,
+                     RigidState& s);
+  void advanceFree(const Load& hydro, const Vec2& gravity, double t0, double t1, const RigidState& s0,
+                   RigidState& s);
+  /// The added-mass system of a free body, frozen over a step.
+  struct AddedMassSystem {
+    Eigen::Matrix3d Ainv;
+    Eigen::Vector3d lag;
+    bool locked[3] = {false, false, false};
+  };
+  AddedMassSystem addedMassSystem() const;
+
   std::string name_;
   RigidBody body_;
   MotionConstraints constraints_;
