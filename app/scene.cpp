@@ -17,6 +17,7 @@
 #include "bodies/registry.hpp"
 #include "bodies/rigid_math.hpp"
 #include "flume_scene.hpp"
+#include "scene_keys.hpp"
 #include "scene_rules.hpp"
 #include "core/wall_motion.hpp"
 
@@ -25,157 +26,9 @@ namespace mps2d {
 namespace {
 
 // ---- Component option declarations: each component owns its keys. ----
-// Defaults of the keys that set a SimulationSettings field are that field's
-// default (core/simulation.hpp), so a scene and the library used directly
-// run the same method; test_scene checks the two agree.
-
-void declareDomain(po::options_description& d) {
-  const SimulationSettings def{};
-  addRequired<double>(d, "domain", "l0", "m", "initial particle spacing");
-  addOption<double>(d, "domain", "gravity_x", def.gravity.x(), "m/s^2", "gravity, x component");
-  addOption<double>(d, "domain", "gravity_y", def.gravity.y(), "m/s^2", "gravity, y component");
-  addOption<double>(d, "domain", "escape_margin", 0.5, "m",
-                    "a fluid particle this far outside the initial bounding box of all particles stops the run");
-  addOption<double>(d, "domain", "clearance", 0.9, "l0",
-                    "water lattice points closer than this to a solid particle are not made");
-  addOption<int>(d, "domain", "max_particles", 5000000, "",
-                 "a scene estimated to make more particles than this is refused before it is built "
-                 "(the memory check counts about 3.5 kB each)");
-}
-
-void declareFluid(po::options_description& d) {
-  addOption<double>(d, "fluid", "density", 1000.0, "kg/m^3", "density of the water, rho of eq 2");
-  addOption<double>(d, "fluid", "viscosity", SimulationSettings{}.viscosity, "m^2/s", "kinematic viscosity nu of eq 2; 0 drops the term");
-}
-
-void declareSolver(po::options_description& d) {
-  const SimulationSettings def{};
-  const PressureSettings& pr = def.pressure;
-  addOption<std::string>(d, "solver", "kernel", kernelName(def.kernel), "",
-                         "weight function: linear (eq 3, (re-r)/re) or koshizuka (re/r-1)");
-  addOption<double>(d, "solver", "re_number_density", def.re_n, "l0",
-                    "kernel radius of eqs 4, 5 and 13 (the seed's 2.1 is noisier in still water: docs/method.md)");
-  addOption<double>(d, "solver", "re_laplacian", def.re_lap, "l0", "kernel radius of eq 6 (pressure equation, viscosity)");
-  addOption<std::string>(d, "solver", "reference_lattice", referenceLatticeName(def.reference_lattice), "",
-                         "lattice n0 and lambda (eqs 5, 7) are taken on, one particle per l0^2: square (the seed's) or "
-                         "hexagonal (the packing settled water takes; with square, it spreads over 1.2-1.5 % more "
-                         "area: docs/pressure.md)");
-  addOption<double>(d, "solver", "beta", def.beta, "", "free-surface threshold of eq 13: n* < beta n0");
-  addOption<std::string>(d, "solver", "dummy_pressure", def.neumann_dummies ? "neumann" : "none", "",
-                         "dummies in eqs 4 and 9: neumann (P extrapolated by dP/dn = rho (g - a).n) or none "
-                         "(Koshizuka's original: number density only)");
-  addOption<double>(d, "solver", "surface_count_ratio", def.surface_count_ratio, "",
-                    "auxiliary free-surface test (Lee et al. 2011): eq 13 particles also need fewer than this "
-                    "times N0 neighbours; 0 uses eq 13 alone");
-  addOption<double>(d, "solver", "surface_asymmetry", def.surface_asymmetry, "l0",
-                    "second free-surface test (Khayyer, Gotoh & Shao 2009): eq 13 particles also need the "
-                    "kernel-weighted centroid of their neighbours this far off, |sum (r_j - r_i) w| / n0; 0: off");
-  addOption<std::string>(d, "solver", "source", sourceTermName(pr.source), "",
-                         "pressure-equation source: standard (eq 9), tanaka_masunaga (mixed divergence + density), higher_order (Khayyer & Gotoh 2009) or error_compensating (Khayyer & Gotoh 2011)");
-  addOption<double>(d, "solver", "relaxation", pr.relaxation, "",
-                    "factor on the standard source (1: eq 9 as written; Koshizuka's reference code uses 0.2)");
-  addOption<double>(d, "solver", "gamma", pr.gamma, "", "weight of the density term in the tanaka_masunaga and higher_order sources");
-  addOption<double>(d, "solver", "compressibility", pr.compressibility, "1/Pa",
-                    "alpha of Ikeda et al. (2001): adds -(rho alpha/dt^2) P to eq 9; 0 is incompressible");
-  addOption<std::string>(d, "solver", "compressibility_form", pr.compressibility_continuity ? "continuity" : "ikeda", "",
-                         "how solver.compressibility enters eq 9: ikeda (-(rho alpha/dt^2) P^{n+1} alone, as Ikeda et "
-                         "al. 2001; lowers steady pressures by a share growing as 1/dt^2) or continuity (-(rho "
-                         "alpha/dt^2) (P^{n+1} - P^n), from rho = rho0 (1 + alpha P): steady pressures unchanged)");
-  addOption<double>(d, "solver", "cg_tolerance", pr.cg_tolerance, "", "relative residual at which CG stops");
-  addOption<int>(d, "solver", "cg_max_iterations", pr.cg_max_iterations, "", "CG iteration limit; not converging stops the run");
-  addOption<std::string>(d, "solver", "linear_solver", pr.linear_solver, "",
-                         "pressure solve: auto (cg_amg from solver.auto_amg_unknowns unknowns, else cg_jacobi; picked "
-                         "at the first step), cg_jacobi, cg_ichol (incomplete Cholesky), cg_amg (hypre BoomerAMG) or "
-                         "cholmod (sparse direct); all stop at cg_tolerance");
-  addOption<int>(d, "solver", "auto_amg_unknowns", static_cast<int>(pr.auto_amg_unknowns), "",
-                 "linear_solver = auto: systems of at least this many unknowns use cg_amg");
-  addOption<double>(d, "solver", "amg_strong_threshold", pr.amg_strong_threshold, "", "BoomerAMG strength threshold, for cg_amg");
-  addOption<int>(d, "solver", "amg_reuse_steps", pr.amg_reuse_steps, "",
-                 "cg_amg: steps one multigrid hierarchy serves at most (1: rebuilt every step)");
-  addOption<double>(d, "solver", "amg_rebuild_growth", pr.amg_rebuild_growth, "",
-                    "cg_amg: rebuild the hierarchy early when a solve takes this many times the iterations of its "
-                    "first solve");
-  addOption<std::string>(d, "solver", "amg_cycle", pr.amg_threaded_cycle ? "threaded" : "hypre", "",
-                         "cg_amg: who runs the V-cycle on hypre's hierarchy: threaded (ours, on every thread, the "
-                         "same answer at any thread count) or hypre (hypre's own, one thread in Debian's build)");
-  addOption<bool>(d, "solver", "clip_negative_pressure", pr.clip_negative, "", "set negative pressures to zero after the solve");
-  addOption<bool>(d, "solver", "clip_negative_dummy_pressure", def.clip_dummy_pressure, "",
-                  "the pressure gradient (eq 4) sees wet dummies' extrapolated pressure clipped at zero "
-                  "(eq 9 keeps the linear extrapolation)");
-  addOption<std::string>(d, "solver", "gradient", gradientFormName(def.gradient), "",
-                         "pressure gradient in the corrector: minimum (eq 4 with P_min, Koshizuka et al.) or "
-                         "corrected (P_i and the inverse moment matrix, Khayyer & Gotoh 2011; not repulsive: "
-                         "use with solver.dynamic_stabilization)");
-  addOption<double>(d, "solver", "gradient_minimum_weight", def.gradient_minimum_weight, "",
-                    "gradient = corrected: adds this times the repulsion the minimum form of eq 4 adds to the plain "
-                    "one, (d/n0) (P_i - P_min) sum r w / r^2 (0: the corrected gradient alone, 1: all of it)");
-  addOption<double>(d, "solver", "surface_depth", def.surface_depth, "l0",
-                    "free-surface particles (eq 13) carry rho |g| surface_depth l0 (rho their own) instead of 0: the surface's P = 0 "
-                    "this far above their centres (a still lattice's top row is half a spacing below it)");
-  addOption<std::string>(d, "solver", "surface_gradient", def.surface_gradient_own_density ? "own_density" : "n0", "",
-                         "gradient = minimum, on free-surface particles: n0 (eq 4 as written, d/n0) or own_density "
-                         "(d/max(n_i, n0/2): their one-sided sum falls short, by half on a flat surface)");
-  addOption<std::string>(d, "solver", "free_surface_pressure", def.pressure.surface_solved ? "solved" : "dirichlet", "",
-                         "free-surface particles (eq 13): dirichlet (P fixed, the seed's) or solved (unknowns of eq 9, "
-                         "the kernel's empty part taken as air at the surface's P, the source's rate term alone)");
-  addOption<double>(d, "solver", "dynamic_stabilization", def.dynamic_stabilization, "l0",
-                    "pairs closer than this get the relative normal velocity that parts them to it in one step "
-                    "(after Tsuruta, Khayyer & Gotoh 2013); 0: off");
-  addOption<bool>(d, "solver", "collision", def.collision.enabled, "", "Koshizuka's collision model against clustering");
-  addOption<double>(d, "solver", "collision_distance", def.collision.distance, "l0", "collision distance alpha l0");
-  addOption<double>(d, "solver", "collision_restitution", def.collision.restitution, "", "restitution coefficient e of collisions");
-  addOption<bool>(d, "solver", "shifting", def.shifting.enabled, "",
-                  "particle shifting after the corrector (Xu, Stansby & Laurence 2009); free-surface particles "
-                  "are not shifted");
-  addOption<double>(d, "solver", "shifting_coefficient", def.shifting.coefficient, "",
-                    "C of the shift C u_max dt sum (rbar/r)^2 n_ij (Xu et al.: 0.01-0.1)");
-  addOption<bool>(d, "solver", "shifting_surface_band", def.shifting.surface_band, "",
-                  "shift the fluid particles with a free-surface neighbour too (their sum points up, toward the "
-                  "surface, and lifts them into it); false: only deeper particles are shifted");
-  addOption<bool>(d, "solver", "shifting_local_speed", def.shifting.local_speed, "",
-                  "scale each particle's shift by its own speed |u_i| dt (Lind et al. 2012) instead of the "
-                  "largest fluid speed u_max dt (Xu et al. 2009)");
-  addOption<double>(d, "solver", "collision_overlap", def.collision.overlap, "l0",
-                    "pairs closer than this are moved apart to it, positions only (0: off); parts particles the "
-                    "velocity rule cannot, lying on top of each other with the same velocity");
-  addOption<int>(d, "solver", "reorder_interval", def.reorder_interval, "steps", "reorder fluid particles by cell every N steps (0: never)");
-  addOption<double>(d, "solver", "neighbor_skin", def.neighbor_skin, "l0", "neighbour list radius beyond re_laplacian");
-}
-
-void declareTime(po::options_description& d) {
-  const TimeSettings def{};
-  addRequired<double>(d, "time", "end_time", "s", "simulated time");
-  addOption<double>(d, "time", "dt", def.dt, "s", "time step; with adaptive = true, the largest step");
-  addOption<bool>(d, "time", "adaptive", def.adaptive, "", "choose dt by the Courant condition dt = C l0 / u_max");
-  addOption<double>(d, "time", "courant", def.courant, "", "Courant number C");
-  addOption<double>(d, "time", "dt_min", def.dt_min, "s", "an adaptive step below this stops the run");
-}
-
-// Divergence checks (HealthSettings in core/simulation.hpp): a run stops at
-// the first step that fails one, before it is written as ordinary data.
-void declareHealth(po::options_description& d) {
-  const HealthSettings def{};
-  addOption<double>(d, "health", "max_courant", def.max_courant, "l0",
-                    "stop when a fluid particle moves more than this in one step (u_max dt / l0); 0: off");
-  addOption<double>(d, "health", "max_energy_gain", def.max_energy_gain, "",
-                    "stop when a step creates mechanical energy beyond gravity's and the moving walls' work, "
-                    "more than this times the kinetic energy (or 1e-3 M g l0); 0: off");
-}
-
-void declareOutput(po::options_description& d) {
-  const OutputSettings def{};
-  addOption<double>(d, "output", "snapshot_interval", def.snapshot_interval, "s", "time between particle snapshots (0: first and last only)");
-  addOption<int>(d, "output", "series_every", def.series_every, "steps", "one time-series row every N steps");
-  addOption<std::string>(d, "output", "stem", def.stem, "", "file name stem: STEM.h5, STEM.xdmf, STEM_series.csv");
-  addOption<double>(d, "output", "checkpoint_interval", def.checkpoint_interval, "s",
-                    "simulated time between checkpoints OUTDIR/STEM.checkpoint (0: none; one is always written on "
-                    "SIGINT/SIGTERM)");
-  addOption<double>(d, "output", "checkpoint_wall_interval", def.checkpoint_wall_interval, "s", "wall-clock time between checkpoints (0: none)");
-  addOption<int>(d, "output", "compression", def.compression, "",
-                 "HDF5 deflate level (after the shuffle filter) of the snapshot and series datasets: 0 off "
-                 "(contiguous), 1 to 9; 1 halves the file (the large dam break's 22.6 MB to 11.2 MB), higher "
-                 "levels save 1-2 % more at up to twice the write time");
-}
+// The one-value sections ([domain] ... [output]) are tables (app/scene_keys.cpp)
+// that give each key's default, check and destination at once; the instance
+// sections below declare their keys here and are checked in parseScene.
 
 void declareMotion(po::options_description& d, const std::string& pre) {
   addOption<std::string>(d, pre, "motion", "none", "", "prescribed motion: none or sinusoidal (eq 24)");
@@ -227,12 +80,7 @@ const InstanceKind kInstanceKinds[] = {
 };
 
 void declareGlobal(po::options_description& d) {
-  declareDomain(d);
-  declareFluid(d);
-  declareSolver(d);
-  declareTime(d);
-  declareHealth(d);
-  declareOutput(d);
+  for (const auto& section : settingsSections()) declareKeys(d, section);
   rules::declareChecks(d);
 }
 
@@ -375,6 +223,27 @@ UnknownKeyHint otherModelHint(const RawPairs& raw_file, const RawPairs& raw_over
   };
 }
 
+/// The one-value sections [domain] ... [output]: each key checked and
+/// assigned by its table entry (app/scene_keys.cpp), in table order, then the
+/// checks that involve two keys, in this order.
+void readSettings(SceneDescription& d, OptionSource& src) {
+  for (const auto& section : settingsSections()) readKeys(d.vm, src, section, d);
+  const SimulationSettings& s = d.sim;
+  // The neighbour lists reach re_laplacian plus solver.neighbor_skin
+  // (core/simulation.cpp), so eq 5's sum needs its radius within that.
+  if (s.re_lap < s.re_n) badValue(src, "solver.re_laplacian", s.re_lap, "must not be smaller than solver.re_number_density");
+  if (s.surface_gradient_own_density && s.gradient == GradientForm::Corrected)
+    badValue(src, "solver.surface_gradient", "own_density",
+             "applies to solver.gradient = minimum; the corrected gradient's moment matrix already normalises");
+  // An adaptive step never exceeds dt, so dt_min >= dt would stop the run at step 1.
+  if (s.time.adaptive && !(s.time.dt_min < s.time.dt))
+    badValue(src, "time.dt_min", s.time.dt_min, "must be below time.dt (the largest adaptive step)");
+  if (d.output.stem.empty() || d.output.stem.find('/') != std::string::npos)
+    badValue(src, "output.stem", d.output.stem, "must be a plain file name");
+  // Said with an off-lattice size of an instance section (getWholeSpacings).
+  src.lattice_hint = latticeHint(latticeSizes(d.vm), s.l0);
+}
+
 }  // namespace
 
 std::string SceneDescription::resolvedOptions() const {
@@ -472,81 +341,9 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   // Semantic checks and settings. Non-finite numbers first, for every double
   // key at once (each component's range checks then see finite values).
   requireFinite(d.vm, src);
-  auto& s = d.sim;
+  readSettings(d, src);
+  const auto& s = d.sim;
   const auto& vm = d.vm;
-  s.l0 = getInRange<double>(vm, src, "domain", "l0", 1e-5, 10.0);
-  src.lattice_hint = latticeHint(latticeSizes(vm), s.l0);
-  s.gravity = Vec2(getOption<double>(vm, "domain", "gravity_x"), getOption<double>(vm, "domain", "gravity_y"));
-  s.viscosity = getInRange<double>(vm, src, "fluid", "viscosity", 0.0, 1.0);
-  getInRange<double>(vm, src, "fluid", "density", 1e-3, 1e6);
-  getInRange<double>(vm, src, "domain", "escape_margin", 0.0, 1e6);
-  getInRange<double>(vm, src, "domain", "clearance", 0.1, 1.0);
-  s.kernel = kernelFromName(getChoice(vm, src, "solver", "kernel", kernelNames()));
-  s.re_n = getInRange<double>(vm, src, "solver", "re_number_density", 1.01, 6.0);
-  s.re_lap = getInRange<double>(vm, src, "solver", "re_laplacian", 1.01, 8.0);
-  if (s.re_lap < s.re_n) badValue(src, "solver.re_laplacian", s.re_lap, "must not be smaller than solver.re_number_density");
-  s.reference_lattice =
-      referenceLatticeFromName(getChoice(vm, src, "solver", "reference_lattice", referenceLatticeNames()));
-  s.beta = getInRange<double>(vm, src, "solver", "beta", 0.5, 0.9999);
-  s.neumann_dummies = getChoice(vm, src, "solver", "dummy_pressure", {"neumann", "none"}) == "neumann";
-  s.surface_count_ratio = getInRange<double>(vm, src, "solver", "surface_count_ratio", 0.0, 1.0);
-  s.surface_asymmetry = getInRange<double>(vm, src, "solver", "surface_asymmetry", 0.0, 10.0);
-  s.pressure.source = sourceTermFromName(getChoice(vm, src, "solver", "source", sourceTermNames()));
-  s.pressure.relaxation = getInRange<double>(vm, src, "solver", "relaxation", 1e-3, 1.0);
-  s.pressure.gamma = getInRange<double>(vm, src, "solver", "gamma", 0.0, 1.0);
-  s.pressure.compressibility = getInRange<double>(vm, src, "solver", "compressibility", 0.0, 1e-3);
-  s.pressure.compressibility_continuity =
-      getChoice(vm, src, "solver", "compressibility_form", {"ikeda", "continuity"}) == "continuity";
-  s.pressure.cg_tolerance = getInRange<double>(vm, src, "solver", "cg_tolerance", 1e-16, 1e-1);
-  s.pressure.cg_max_iterations = getInRange<int>(vm, src, "solver", "cg_max_iterations", 1, 10000000);
-  s.pressure.clip_negative = getOption<bool>(vm, "solver", "clip_negative_pressure");
-  s.clip_dummy_pressure = getOption<bool>(vm, "solver", "clip_negative_dummy_pressure");
-  s.pressure.linear_solver = getChoice(vm, src, "solver", "linear_solver", pressureSolverChoices());
-  s.pressure.auto_amg_unknowns =
-      static_cast<std::size_t>(getInRange<int>(vm, src, "solver", "auto_amg_unknowns", 0, 2000000000));
-  s.pressure.amg_strong_threshold = getInRange<double>(vm, src, "solver", "amg_strong_threshold", 0.0, 1.0);
-  s.pressure.amg_reuse_steps = getInRange<int>(vm, src, "solver", "amg_reuse_steps", 1, 1000);
-  s.pressure.amg_rebuild_growth = getInRange<double>(vm, src, "solver", "amg_rebuild_growth", 1.0, 100.0);
-  s.pressure.amg_threaded_cycle = getChoice(vm, src, "solver", "amg_cycle", {"threaded", "hypre"}) == "threaded";
-  s.gradient = gradientFormFromName(getChoice(vm, src, "solver", "gradient", gradientFormNames()));
-  s.gradient_minimum_weight = getInRange<double>(vm, src, "solver", "gradient_minimum_weight", 0.0, 1.0);
-  s.surface_depth = getInRange<double>(vm, src, "solver", "surface_depth", 0.0, 2.0);
-  s.surface_gradient_own_density =
-      getChoice(vm, src, "solver", "surface_gradient", {"n0", "own_density"}) == "own_density";
-  if (s.surface_gradient_own_density && s.gradient == GradientForm::Corrected)
-    badValue(src, "solver.surface_gradient", "own_density",
-             "applies to solver.gradient = minimum; the corrected gradient's moment matrix already normalises");
-  s.pressure.surface_solved = getChoice(vm, src, "solver", "free_surface_pressure", {"dirichlet", "solved"}) == "solved";
-  s.dynamic_stabilization = getInRange<double>(vm, src, "solver", "dynamic_stabilization", 0.0, 1.0);
-  s.collision.enabled = getOption<bool>(vm, "solver", "collision");
-  s.collision.distance = getInRange<double>(vm, src, "solver", "collision_distance", 0.01, 1.0);
-  s.collision.restitution = getInRange<double>(vm, src, "solver", "collision_restitution", 0.0, 1.0);
-  s.shifting.enabled = getOption<bool>(vm, "solver", "shifting");
-  s.shifting.coefficient = getInRange<double>(vm, src, "solver", "shifting_coefficient", 0.0, 1.0);
-  s.shifting.surface_band = getOption<bool>(vm, "solver", "shifting_surface_band");
-  s.shifting.local_speed = getOption<bool>(vm, "solver", "shifting_local_speed");
-  s.collision.overlap = getInRange<double>(vm, src, "solver", "collision_overlap", 0.0, 1.0);
-  s.reorder_interval = getInRange<int>(vm, src, "solver", "reorder_interval", 0, 1000000000);
-  s.neighbor_skin = getInRange<double>(vm, src, "solver", "neighbor_skin", 0.0, 2.0);
-  d.end_time = getInRange<double>(vm, src, "time", "end_time", 1e-9, 1e7);
-  s.time.dt = getInRange<double>(vm, src, "time", "dt", 1e-9, 10.0);
-  s.time.adaptive = getOption<bool>(vm, "time", "adaptive");
-  s.time.courant = getInRange<double>(vm, src, "time", "courant", 1e-4, 1.0);
-  s.time.dt_min = getInRange<double>(vm, src, "time", "dt_min", 0.0, 1.0);
-  s.health.max_courant = getInRange<double>(vm, src, "health", "max_courant", 0.0, 1e6);
-  s.health.max_energy_gain = getInRange<double>(vm, src, "health", "max_energy_gain", 0.0, 1e12);
-  // An adaptive step never exceeds dt, so dt_min >= dt would stop the run at step 1.
-  if (s.time.adaptive && !(s.time.dt_min < s.time.dt))
-    badValue(src, "time.dt_min", s.time.dt_min, "must be below time.dt (the largest adaptive step)");
-  getInRange<int>(vm, src, "domain", "max_particles", 1, std::numeric_limits<int>::max());
-  d.output.snapshot_interval = getInRange<double>(vm, src, "output", "snapshot_interval", 0.0, 1e7);
-  d.output.series_every = getInRange<int>(vm, src, "output", "series_every", 1, 1000000000);
-  d.output.stem = getOption<std::string>(vm, "output", "stem");
-  d.output.checkpoint_interval = getInRange<double>(vm, src, "output", "checkpoint_interval", 0.0, 1e7);
-  d.output.checkpoint_wall_interval = getInRange<double>(vm, src, "output", "checkpoint_wall_interval", 0.0, 1e9);
-  d.output.compression = getInRange<int>(vm, src, "output", "compression", 0, 9);
-  if (d.output.stem.empty() || d.output.stem.find('/') != std::string::npos)
-    badValue(src, "output.stem", d.output.stem, "must be a plain file name");
 
   // A tank or water block one particle across holds no fluid a number
   // density (eq 5) or a pressure equation could describe.

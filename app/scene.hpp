@@ -1,8 +1,10 @@
 #pragma once
 // A scene: an INI file read with Boost.Program_options. Each component
-// declares its own options under its own section (see declare* in
-// scene.cpp); multi-instance components are sections named KIND.NAME
-// ([tank.main], [water.column], ...). A scene builds only what it declares.
+// declares its own options under its own section: the one-value sections
+// ([domain] ... [output]) as tables in scene_keys.cpp, the rest with the
+// declare* functions of scene.cpp and their components; multi-instance
+// components are sections named KIND.NAME ([tank.main], [water.column],
+// ...). A scene builds only what it declares.
 #include <atomic>
 #include <filesystem>
 #include <map>
