@@ -223,6 +223,90 @@ UnknownKeyHint otherModelHint(const RawPairs& raw_file, const RawPairs& raw_over
   };
 }
 
+/// The --set overrides as scene lines, one a line; refuses one that is not a
+/// single "section.key=value" line or that holds '#'.
+std::string overrideText(const std::vector<std::string>& overrides) {
+  std::string override_text;
+  for (const auto& o : overrides) {
+    if (o.find('=') == std::string::npos || o.find('.') == std::string::npos || o.front() == '=')
+      throw InputError("<command line>: --set '" + o + "': expected section.key=value");
+    // One override is one line: a newline would smuggle in further keys.
+    if (o.find_first_of("\n\r") != std::string::npos)
+      throw InputError("<command line>: --set '" + o + "': must be a single line");
+    // Read as a scene line, '#' would start a comment and cut the value
+    // silently (output.stem=a#b would become a).
+    if (o.find('#') != std::string::npos)
+      throw InputError("<command line>: --set '" + o + "': holds '#', which starts a comment in a scene and would "
+                       "cut the value to '" + o.substr(o.find('=') + 1, o.find('#') - o.find('=') - 1) +
+                       "'; no key takes a '#'");
+    override_text += o + "\n";
+  }
+  return override_text;
+}
+
+/// Boost's check that every required key is given, with our messages: a
+/// section only a --set names is most likely misspelt (sectionNotInScene).
+void notifyRequired(po::variables_map& vm, const std::string& name, const std::map<std::string, std::string>& cli_sections,
+                    const std::map<std::string, std::vector<std::string>>& file_sections) {
+  try {
+    po::notify(vm);
+  } catch (const po::required_option& e) {
+    const std::string key = e.get_option_name().substr(e.get_option_name().find_first_not_of('-'));
+    const std::string pre = sectionOf(key);
+    if (const auto set = cli_sections.find(pre); set != cli_sections.end()) {
+      const auto known = file_sections.find(pre.substr(0, pre.find('.')));
+      sectionNotInScene(set->second, pre, name, known == file_sections.end() ? std::vector<std::string>{} : known->second,
+                        key);
+    }
+    throw InputError(name + ": missing required key '" + key + "'");
+  } catch (const po::error& e) {
+    throw InputError(name + ": " + e.what());
+  }
+}
+
+/// The keys of the instance sections [tank.*], [block.*], [water.*],
+/// [body.*] and the flume's, which are read where the scene is built.
+void checkInstanceKeys(const SceneDescription& d, const OptionSource& src) {
+  const auto& s = d.sim;
+  const auto& vm = d.vm;
+  // A tank or water block one particle across holds no fluid a number
+  // density (eq 5) or a pressure equation could describe.
+  auto atLeastTwoSpacings = [&](const std::string& pre, const char* key) {
+    const double v = getWholeSpacings(vm, src, pre, key, s.l0);
+    if (std::round(v / s.l0) < 2.0) {
+      std::ostringstream why;
+      why << "must be at least 2 particle spacings (domain.l0 = " << s.l0 << " m): one particle across is no fluid";
+      badValue(src, joinKey(pre, key), v, why.str());
+    }
+  };
+  for (const auto& t : d.tanks) {
+    const std::string pre = "tank." + t;
+    atLeastTwoSpacings(pre, "width");
+    atLeastTwoSpacings(pre, "height");
+    getInRange<int>(vm, src, pre, "wall_layers", 1, 10);
+    getInRange<int>(vm, src, pre, "dummy_layers", 0, 10);
+  }
+  for (const auto& b : d.blocks) {
+    const std::string pre = "block." + b;
+    getWholeSpacings(vm, src, pre, "width", s.l0);
+    getWholeSpacings(vm, src, pre, "height", s.l0);
+    getInRange<int>(vm, src, pre, "wall_layers", 1, 100);
+  }
+  for (const auto& w : d.waters) {
+    atLeastTwoSpacings("water." + w, "width");
+    atLeastTwoSpacings("water." + w, "height");
+  }
+  auto checkMotion = [&](const std::string& pre) {
+    const auto m = getChoice(vm, src, pre, "motion", {"none", "sinusoidal"});
+    getChoice(vm, src, pre, "direction", {"x", "y"});
+    if (m == "sinusoidal") getInRange<double>(vm, src, pre, "period", 1e-6, 1e6);
+  };
+  for (const auto& b : d.bodies) bodies::validateBodyOptions(vm, src, "body." + b, s.l0);
+  for (const auto& t : d.tanks) checkMotion("tank." + t);
+  for (const auto& b : d.blocks) checkMotion("block." + b);
+  flume::validate(d, src);
+}
+
 /// The one-value sections [domain] ... [output]: each key checked and
 /// assigned by its table entry (app/scene_keys.cpp), in table order, then the
 /// checks that involve two keys, in this order.
@@ -260,21 +344,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
 
   // Pass 1: which instance sections exist (file and overrides).
   checkSceneText(text, name);
-  std::string override_text;
-  for (const auto& o : overrides) {
-    if (o.find('=') == std::string::npos || o.find('.') == std::string::npos || o.front() == '=')
-      throw InputError("<command line>: --set '" + o + "': expected section.key=value");
-    // One override is one line: a newline would smuggle in further keys.
-    if (o.find_first_of("\n\r") != std::string::npos)
-      throw InputError("<command line>: --set '" + o + "': must be a single line");
-    // Read as a scene line, '#' would start a comment and cut the value
-    // silently (output.stem=a#b would become a).
-    if (o.find('#') != std::string::npos)
-      throw InputError("<command line>: --set '" + o + "': holds '#', which starts a comment in a scene and would "
-                       "cut the value to '" + o.substr(o.find('=') + 1, o.find('#') - o.find('=') - 1) +
-                       "'; no key takes a '#'");
-    override_text += o + "\n";
-  }
+  const std::string override_text = overrideText(overrides);
   po::options_description desc("mps2d scene options");
   declareGlobal(desc);
   // A body's keys depend on its model, so the model is read first (an
@@ -326,61 +396,13 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   // Pass 2: strict. Overrides first: Boost keeps the first value stored.
   storeStrict(override_text, "<command line>", desc, d.vm, other_model);
   storeStrict(text, name, desc, d.vm, other_model);
-  try {
-    po::notify(d.vm);
-  } catch (const po::required_option& e) {
-    const std::string key = e.get_option_name().substr(e.get_option_name().find_first_not_of('-'));
-    const std::string pre = sectionOf(key);
-    if (cli_sections.count(pre))
-      sectionNotInScene(cli_sections[pre], pre, name, file_sections[pre.substr(0, pre.find('.'))], key);
-    throw InputError(name + ": missing required key '" + key + "'");
-  } catch (const po::error& e) {
-    throw InputError(name + ": " + e.what());
-  }
+  notifyRequired(d.vm, name, cli_sections, file_sections);
 
   // Semantic checks and settings. Non-finite numbers first, for every double
   // key at once (each component's range checks then see finite values).
   requireFinite(d.vm, src);
   readSettings(d, src);
-  const auto& s = d.sim;
-  const auto& vm = d.vm;
-
-  // A tank or water block one particle across holds no fluid a number
-  // density (eq 5) or a pressure equation could describe.
-  auto atLeastTwoSpacings = [&](const std::string& pre, const char* key) {
-    const double v = getWholeSpacings(vm, src, pre, key, s.l0);
-    if (std::round(v / s.l0) < 2.0) {
-      std::ostringstream why;
-      why << "must be at least 2 particle spacings (domain.l0 = " << s.l0 << " m): one particle across is no fluid";
-      badValue(src, joinKey(pre, key), v, why.str());
-    }
-  };
-  for (const auto& t : d.tanks) {
-    const std::string pre = "tank." + t;
-    atLeastTwoSpacings(pre, "width");
-    atLeastTwoSpacings(pre, "height");
-    getInRange<int>(vm, src, pre, "wall_layers", 1, 10);
-    getInRange<int>(vm, src, pre, "dummy_layers", 0, 10);
-  }
-  for (const auto& b : d.blocks) {
-    const std::string pre = "block." + b;
-    getWholeSpacings(vm, src, pre, "width", s.l0);
-    getWholeSpacings(vm, src, pre, "height", s.l0);
-    getInRange<int>(vm, src, pre, "wall_layers", 1, 100);
-  }
-  for (const auto& w : d.waters) {
-    atLeastTwoSpacings("water." + w, "width");
-    atLeastTwoSpacings("water." + w, "height");
-  }
-  auto checkMotion = [&](const std::string& pre) {
-    const auto m = getChoice(vm, src, pre, "motion", {"none", "sinusoidal"});
-    getChoice(vm, src, pre, "direction", {"x", "y"});
-    if (m == "sinusoidal") getInRange<double>(vm, src, pre, "period", 1e-6, 1e6);
-  };
-  for (const auto& b : d.bodies) bodies::validateBodyOptions(vm, src, "body." + b, s.l0);
-  for (const auto& t : d.tanks) checkMotion("tank." + t);
-  for (const auto& b : d.blocks) checkMotion("block." + b);
-  flume::validate(d, src);
+  checkInstanceKeys(d, src);
   if (d.waters.empty()) throw InputError(name + ": the scene declares no [water.NAME] section: there is no fluid");
   checkGeometry(d, src);
   rules::checkPlausibility(d, src);
