@@ -54,148 +54,179 @@ KeySection<D> fluidKeys() {
           }};
 }
 
-KeySection<D> solverKeys() {
+// The kernel and its radii, the reference lattice, the dummies' pressure and
+// the free-surface tests (eqs 3-5, 13).
+std::vector<KeyEntry<D>> kernelKeys() {
+  const SimulationSettings def{};
+  return {
+    Choice{"kernel", "weight function: linear (eq 3, (re-r)/re) or koshizuka (re/r-1)", kernelName(def.kernel),
+           kernelNames(), [](D& d, const std::string& v) { d.sim.kernel = kernelFromName(v); }},
+    Real{"re_number_density", "l0",
+         "kernel radius of eqs 4, 5 and 13 (the seed's 2.1 is noisier in still water: docs/method.md)", def.re_n,
+         keyRange(1.01, 6.0), [](D& d, double v) { d.sim.re_n = v; }},
+    Real{"re_laplacian", "l0", "kernel radius of eq 6 (pressure equation, viscosity)", def.re_lap,
+         keyRange(1.01, 8.0), [](D& d, double v) { d.sim.re_lap = v; }},
+    Choice{"reference_lattice",
+           "lattice n0 and lambda (eqs 5, 7) are taken on, one particle per l0^2: square (the seed's) or "
+           "hexagonal (the packing settled water takes; with square, it spreads over 1.2-1.5 % more "
+           "area: docs/pressure.md)",
+           referenceLatticeName(def.reference_lattice), referenceLatticeNames(),
+           [](D& d, const std::string& v) { d.sim.reference_lattice = referenceLatticeFromName(v); }},
+    Real{"beta", "", "free-surface threshold of eq 13: n* < beta n0", def.beta, keyRange(0.5, 0.9999),
+         [](D& d, double v) { d.sim.beta = v; }},
+    Choice{"dummy_pressure",
+           "dummies in eqs 4 and 9: neumann (P extrapolated by dP/dn = rho (g - a).n) or none "
+           "(Koshizuka's original: number density only)",
+           def.neumann_dummies ? "neumann" : "none", {"neumann", "none"},
+           [](D& d, const std::string& v) { d.sim.neumann_dummies = v == "neumann"; }},
+    Real{"surface_count_ratio", "",
+         "auxiliary free-surface test (Lee et al. 2011): eq 13 particles also need fewer than this "
+         "times N0 neighbours; 0 uses eq 13 alone",
+         def.surface_count_ratio, keyRange(0.0, 1.0), [](D& d, double v) { d.sim.surface_count_ratio = v; }},
+    Real{"surface_asymmetry", "l0",
+         "second free-surface test (Khayyer, Gotoh & Shao 2009): eq 13 particles also need the "
+         "kernel-weighted centroid of their neighbours this far off, |sum (r_j - r_i) w| / n0; 0: off",
+         def.surface_asymmetry, keyRange(0.0, 10.0), [](D& d, double v) { d.sim.surface_asymmetry = v; }},
+  };
+}
+
+// The pressure equation (eq 9) and its linear solve.
+std::vector<KeyEntry<D>> pressureKeys() {
   const SimulationSettings def{};
   const PressureSettings& pr = def.pressure;
   return {
-      "solver",
-      {
-          Choice{"kernel", "weight function: linear (eq 3, (re-r)/re) or koshizuka (re/r-1)", kernelName(def.kernel),
-                 kernelNames(), [](D& d, const std::string& v) { d.sim.kernel = kernelFromName(v); }},
-          Real{"re_number_density", "l0",
-               "kernel radius of eqs 4, 5 and 13 (the seed's 2.1 is noisier in still water: docs/method.md)", def.re_n,
-               keyRange(1.01, 6.0), [](D& d, double v) { d.sim.re_n = v; }},
-          Real{"re_laplacian", "l0", "kernel radius of eq 6 (pressure equation, viscosity)", def.re_lap,
-               keyRange(1.01, 8.0), [](D& d, double v) { d.sim.re_lap = v; }},
-          Choice{"reference_lattice",
-                 "lattice n0 and lambda (eqs 5, 7) are taken on, one particle per l0^2: square (the seed's) or "
-                 "hexagonal (the packing settled water takes; with square, it spreads over 1.2-1.5 % more "
-                 "area: docs/pressure.md)",
-                 referenceLatticeName(def.reference_lattice), referenceLatticeNames(),
-                 [](D& d, const std::string& v) { d.sim.reference_lattice = referenceLatticeFromName(v); }},
-          Real{"beta", "", "free-surface threshold of eq 13: n* < beta n0", def.beta, keyRange(0.5, 0.9999),
-               [](D& d, double v) { d.sim.beta = v; }},
-          Choice{"dummy_pressure",
-                 "dummies in eqs 4 and 9: neumann (P extrapolated by dP/dn = rho (g - a).n) or none "
-                 "(Koshizuka's original: number density only)",
-                 def.neumann_dummies ? "neumann" : "none", {"neumann", "none"},
-                 [](D& d, const std::string& v) { d.sim.neumann_dummies = v == "neumann"; }},
-          Real{"surface_count_ratio", "",
-               "auxiliary free-surface test (Lee et al. 2011): eq 13 particles also need fewer than this "
-               "times N0 neighbours; 0 uses eq 13 alone",
-               def.surface_count_ratio, keyRange(0.0, 1.0), [](D& d, double v) { d.sim.surface_count_ratio = v; }},
-          Real{"surface_asymmetry", "l0",
-               "second free-surface test (Khayyer, Gotoh & Shao 2009): eq 13 particles also need the "
-               "kernel-weighted centroid of their neighbours this far off, |sum (r_j - r_i) w| / n0; 0: off",
-               def.surface_asymmetry, keyRange(0.0, 10.0), [](D& d, double v) { d.sim.surface_asymmetry = v; }},
-          Choice{"source",
-                 "pressure-equation source: standard (eq 9), tanaka_masunaga (mixed divergence + density), "
-                 "higher_order (Khayyer & Gotoh 2009) or error_compensating (Khayyer & Gotoh 2011)",
-                 sourceTermName(pr.source), sourceTermNames(),
-                 [](D& d, const std::string& v) { d.sim.pressure.source = sourceTermFromName(v); }},
-          Real{"relaxation", "", "factor on the standard source (1: eq 9 as written; Koshizuka's reference code uses 0.2)",
-               pr.relaxation, keyRange(1e-3, 1.0), [](D& d, double v) { d.sim.pressure.relaxation = v; }},
-          Real{"gamma", "", "weight of the density term in the tanaka_masunaga and higher_order sources", pr.gamma,
-               keyRange(0.0, 1.0), [](D& d, double v) { d.sim.pressure.gamma = v; }},
-          Real{"compressibility", "1/Pa",
-               "alpha of Ikeda et al. (2001): adds -(rho alpha/dt^2) P to eq 9; 0 is incompressible",
-               pr.compressibility, keyRange(0.0, 1e-3), [](D& d, double v) { d.sim.pressure.compressibility = v; }},
-          Choice{"compressibility_form",
-                 "how solver.compressibility enters eq 9: ikeda (-(rho alpha/dt^2) P^{n+1} alone, as Ikeda et "
-                 "al. 2001; lowers steady pressures by a share growing as 1/dt^2) or continuity (-(rho "
-                 "alpha/dt^2) (P^{n+1} - P^n), from rho = rho0 (1 + alpha P): steady pressures unchanged)",
-                 pr.compressibility_continuity ? "continuity" : "ikeda", {"ikeda", "continuity"},
-                 [](D& d, const std::string& v) { d.sim.pressure.compressibility_continuity = v == "continuity"; }},
-          Real{"cg_tolerance", "", "relative residual at which CG stops", pr.cg_tolerance, keyRange(1e-16, 1e-1),
-               [](D& d, double v) { d.sim.pressure.cg_tolerance = v; }},
-          Int{"cg_max_iterations", "", "CG iteration limit; not converging stops the run", pr.cg_max_iterations,
-              keyRange(1, 10000000), [](D& d, int v) { d.sim.pressure.cg_max_iterations = v; }},
-          Choice{"linear_solver",
-                 "pressure solve: auto (cg_amg from solver.auto_amg_unknowns unknowns, else cg_jacobi; picked "
-                 "at the first step), cg_jacobi, cg_ichol (incomplete Cholesky), cg_amg (hypre BoomerAMG) or "
-                 "cholmod (sparse direct); all stop at cg_tolerance",
-                 pr.linear_solver, pressureSolverChoices(),
-                 [](D& d, const std::string& v) { d.sim.pressure.linear_solver = v; }},
-          Int{"auto_amg_unknowns", "", "linear_solver = auto: systems of at least this many unknowns use cg_amg",
-              static_cast<int>(pr.auto_amg_unknowns), keyRange(0, 2000000000),
-              [](D& d, int v) { d.sim.pressure.auto_amg_unknowns = static_cast<std::size_t>(v); }},
-          Real{"amg_strong_threshold", "", "BoomerAMG strength threshold, for cg_amg", pr.amg_strong_threshold,
-               keyRange(0.0, 1.0), [](D& d, double v) { d.sim.pressure.amg_strong_threshold = v; }},
-          Int{"amg_reuse_steps", "", "cg_amg: steps one multigrid hierarchy serves at most (1: rebuilt every step)",
-              pr.amg_reuse_steps, keyRange(1, 1000), [](D& d, int v) { d.sim.pressure.amg_reuse_steps = v; }},
-          Real{"amg_rebuild_growth", "",
-               "cg_amg: rebuild the hierarchy early when a solve takes this many times the iterations of its "
-               "first solve",
-               pr.amg_rebuild_growth, keyRange(1.0, 100.0), [](D& d, double v) { d.sim.pressure.amg_rebuild_growth = v; }},
-          Choice{"amg_cycle",
-                 "cg_amg: who runs the V-cycle on hypre's hierarchy: threaded (ours, on every thread, the "
-                 "same answer at any thread count) or hypre (hypre's own, one thread in Debian's build)",
-                 pr.amg_threaded_cycle ? "threaded" : "hypre", {"threaded", "hypre"},
-                 [](D& d, const std::string& v) { d.sim.pressure.amg_threaded_cycle = v == "threaded"; }},
-          Flag{"clip_negative_pressure", "set negative pressures to zero after the solve", pr.clip_negative,
-               [](D& d, bool v) { d.sim.pressure.clip_negative = v; }},
-          Flag{"clip_negative_dummy_pressure",
-               "the pressure gradient (eq 4) sees wet dummies' extrapolated pressure clipped at zero "
-               "(eq 9 keeps the linear extrapolation)",
-               def.clip_dummy_pressure, [](D& d, bool v) { d.sim.clip_dummy_pressure = v; }},
-          Choice{"gradient",
-                 "pressure gradient in the corrector: minimum (eq 4 with P_min, Koshizuka et al.) or "
-                 "corrected (P_i and the inverse moment matrix, Khayyer & Gotoh 2011; not repulsive: "
-                 "use with solver.dynamic_stabilization)",
-                 gradientFormName(def.gradient), gradientFormNames(),
-                 [](D& d, const std::string& v) { d.sim.gradient = gradientFormFromName(v); }},
-          Real{"gradient_minimum_weight", "",
-               "gradient = corrected: adds this times the repulsion the minimum form of eq 4 adds to the plain "
-               "one, (d/n0) (P_i - P_min) sum r w / r^2 (0: the corrected gradient alone, 1: all of it)",
-               def.gradient_minimum_weight, keyRange(0.0, 1.0),
-               [](D& d, double v) { d.sim.gradient_minimum_weight = v; }},
-          Real{"surface_depth", "l0",
-               "free-surface particles (eq 13) carry rho |g| surface_depth l0 (rho their own) instead of 0: the "
-               "surface's P = 0 this far above their centres (a still lattice's top row is half a spacing below it)",
-               def.surface_depth, keyRange(0.0, 2.0), [](D& d, double v) { d.sim.surface_depth = v; }},
-          Choice{"surface_gradient",
-                 "gradient = minimum, on free-surface particles: n0 (eq 4 as written, d/n0) or own_density "
-                 "(d/max(n_i, n0/2): their one-sided sum falls short, by half on a flat surface)",
-                 def.surface_gradient_own_density ? "own_density" : "n0", {"n0", "own_density"},
-                 [](D& d, const std::string& v) { d.sim.surface_gradient_own_density = v == "own_density"; }},
-          Choice{"free_surface_pressure",
-                 "free-surface particles (eq 13): dirichlet (P fixed, the seed's) or solved (unknowns of eq 9, "
-                 "the kernel's empty part taken as air at the surface's P, the source's rate term alone)",
-                 def.pressure.surface_solved ? "solved" : "dirichlet", {"dirichlet", "solved"},
-                 [](D& d, const std::string& v) { d.sim.pressure.surface_solved = v == "solved"; }},
-          Real{"dynamic_stabilization", "l0",
-               "pairs closer than this get the relative normal velocity that parts them to it in one step "
-               "(after Tsuruta, Khayyer & Gotoh 2013); 0: off",
-               def.dynamic_stabilization, keyRange(0.0, 1.0), [](D& d, double v) { d.sim.dynamic_stabilization = v; }},
-          Flag{"collision", "Koshizuka's collision model against clustering", def.collision.enabled,
-               [](D& d, bool v) { d.sim.collision.enabled = v; }},
-          Real{"collision_distance", "l0", "collision distance alpha l0", def.collision.distance, keyRange(0.01, 1.0),
-               [](D& d, double v) { d.sim.collision.distance = v; }},
-          Real{"collision_restitution", "", "restitution coefficient e of collisions", def.collision.restitution,
-               keyRange(0.0, 1.0), [](D& d, double v) { d.sim.collision.restitution = v; }},
-          Flag{"shifting",
-               "particle shifting after the corrector (Xu, Stansby & Laurence 2009); free-surface particles "
-               "are not shifted",
-               def.shifting.enabled, [](D& d, bool v) { d.sim.shifting.enabled = v; }},
-          Real{"shifting_coefficient", "", "C of the shift C u_max dt sum (rbar/r)^2 n_ij (Xu et al.: 0.01-0.1)",
-               def.shifting.coefficient, keyRange(0.0, 1.0), [](D& d, double v) { d.sim.shifting.coefficient = v; }},
-          Flag{"shifting_surface_band",
-               "shift the fluid particles with a free-surface neighbour too (their sum points up, toward the "
-               "surface, and lifts them into it); false: only deeper particles are shifted",
-               def.shifting.surface_band, [](D& d, bool v) { d.sim.shifting.surface_band = v; }},
-          Flag{"shifting_local_speed",
-               "scale each particle's shift by its own speed |u_i| dt (Lind et al. 2012) instead of the "
-               "largest fluid speed u_max dt (Xu et al. 2009)",
-               def.shifting.local_speed, [](D& d, bool v) { d.sim.shifting.local_speed = v; }},
-          Real{"collision_overlap", "l0",
-               "pairs closer than this are moved apart to it, positions only (0: off); parts particles the "
-               "velocity rule cannot, lying on top of each other with the same velocity",
-               def.collision.overlap, keyRange(0.0, 1.0), [](D& d, double v) { d.sim.collision.overlap = v; }},
-          Int{"reorder_interval", "steps", "reorder fluid particles by cell every N steps (0: never)",
-              def.reorder_interval, keyRange(0, 1000000000), [](D& d, int v) { d.sim.reorder_interval = v; }},
-          Real{"neighbor_skin", "l0", "neighbour list radius beyond re_laplacian", def.neighbor_skin,
-               keyRange(0.0, 2.0), [](D& d, double v) { d.sim.neighbor_skin = v; }},
-      }};
+    Choice{"source",
+           "pressure-equation source: standard (eq 9), tanaka_masunaga (mixed divergence + density), "
+           "higher_order (Khayyer & Gotoh 2009) or error_compensating (Khayyer & Gotoh 2011)",
+           sourceTermName(pr.source), sourceTermNames(),
+           [](D& d, const std::string& v) { d.sim.pressure.source = sourceTermFromName(v); }},
+    Real{"relaxation", "", "factor on the standard source (1: eq 9 as written; Koshizuka's reference code uses 0.2)",
+         pr.relaxation, keyRange(1e-3, 1.0), [](D& d, double v) { d.sim.pressure.relaxation = v; }},
+    Real{"gamma", "", "weight of the density term in the tanaka_masunaga and higher_order sources", pr.gamma,
+         keyRange(0.0, 1.0), [](D& d, double v) { d.sim.pressure.gamma = v; }},
+    Real{"compressibility", "1/Pa",
+         "alpha of Ikeda et al. (2001): adds -(rho alpha/dt^2) P to eq 9; 0 is incompressible",
+         pr.compressibility, keyRange(0.0, 1e-3), [](D& d, double v) { d.sim.pressure.compressibility = v; }},
+    Choice{"compressibility_form",
+           "how solver.compressibility enters eq 9: ikeda (-(rho alpha/dt^2) P^{n+1} alone, as Ikeda et "
+           "al. 2001; lowers steady pressures by a share growing as 1/dt^2) or continuity (-(rho "
+           "alpha/dt^2) (P^{n+1} - P^n), from rho = rho0 (1 + alpha P): steady pressures unchanged)",
+           pr.compressibility_continuity ? "continuity" : "ikeda", {"ikeda", "continuity"},
+           [](D& d, const std::string& v) { d.sim.pressure.compressibility_continuity = v == "continuity"; }},
+    Real{"cg_tolerance", "", "relative residual at which CG stops", pr.cg_tolerance, keyRange(1e-16, 1e-1),
+         [](D& d, double v) { d.sim.pressure.cg_tolerance = v; }},
+    Int{"cg_max_iterations", "", "CG iteration limit; not converging stops the run", pr.cg_max_iterations,
+        keyRange(1, 10000000), [](D& d, int v) { d.sim.pressure.cg_max_iterations = v; }},
+    Choice{"linear_solver",
+           "pressure solve: auto (cg_amg from solver.auto_amg_unknowns unknowns, else cg_jacobi; picked "
+           "at the first step), cg_jacobi, cg_ichol (incomplete Cholesky), cg_amg (hypre BoomerAMG) or "
+           "cholmod (sparse direct); all stop at cg_tolerance",
+           pr.linear_solver, pressureSolverChoices(),
+           [](D& d, const std::string& v) { d.sim.pressure.linear_solver = v; }},
+    Int{"auto_amg_unknowns", "", "linear_solver = auto: systems of at least this many unknowns use cg_amg",
+        static_cast<int>(pr.auto_amg_unknowns), keyRange(0, 2000000000),
+        [](D& d, int v) { d.sim.pressure.auto_amg_unknowns = static_cast<std::size_t>(v); }},
+    Real{"amg_strong_threshold", "", "BoomerAMG strength threshold, for cg_amg", pr.amg_strong_threshold,
+         keyRange(0.0, 1.0), [](D& d, double v) { d.sim.pressure.amg_strong_threshold = v; }},
+    Int{"amg_reuse_steps", "", "cg_amg: steps one multigrid hierarchy serves at most (1: rebuilt every step)",
+        pr.amg_reuse_steps, keyRange(1, 1000), [](D& d, int v) { d.sim.pressure.amg_reuse_steps = v; }},
+    Real{"amg_rebuild_growth", "",
+         "cg_amg: rebuild the hierarchy early when a solve takes this many times the iterations of its "
+         "first solve",
+         pr.amg_rebuild_growth, keyRange(1.0, 100.0), [](D& d, double v) { d.sim.pressure.amg_rebuild_growth = v; }},
+    Choice{"amg_cycle",
+           "cg_amg: who runs the V-cycle on hypre's hierarchy: threaded (ours, on every thread, the "
+           "same answer at any thread count) or hypre (hypre's own, one thread in Debian's build)",
+           pr.amg_threaded_cycle ? "threaded" : "hypre", {"threaded", "hypre"},
+           [](D& d, const std::string& v) { d.sim.pressure.amg_threaded_cycle = v == "threaded"; }},
+    Flag{"clip_negative_pressure", "set negative pressures to zero after the solve", pr.clip_negative,
+         [](D& d, bool v) { d.sim.pressure.clip_negative = v; }},
+  };
+}
+
+// The pressure gradient of the corrector (eq 4) and the free surface's
+// pressure.
+std::vector<KeyEntry<D>> gradientKeys() {
+  const SimulationSettings def{};
+  return {
+    Flag{"clip_negative_dummy_pressure",
+         "the pressure gradient (eq 4) sees wet dummies' extrapolated pressure clipped at zero "
+         "(eq 9 keeps the linear extrapolation)",
+         def.clip_dummy_pressure, [](D& d, bool v) { d.sim.clip_dummy_pressure = v; }},
+    Choice{"gradient",
+           "pressure gradient in the corrector: minimum (eq 4 with P_min, Koshizuka et al.) or "
+           "corrected (P_i and the inverse moment matrix, Khayyer & Gotoh 2011; not repulsive: "
+           "use with solver.dynamic_stabilization)",
+           gradientFormName(def.gradient), gradientFormNames(),
+           [](D& d, const std::string& v) { d.sim.gradient = gradientFormFromName(v); }},
+    Real{"gradient_minimum_weight", "",
+         "gradient = corrected: adds this times the repulsion the minimum form of eq 4 adds to the plain "
+         "one, (d/n0) (P_i - P_min) sum r w / r^2 (0: the corrected gradient alone, 1: all of it)",
+         def.gradient_minimum_weight, keyRange(0.0, 1.0),
+         [](D& d, double v) { d.sim.gradient_minimum_weight = v; }},
+    Real{"surface_depth", "l0",
+         "free-surface particles (eq 13) carry rho |g| surface_depth l0 (rho their own) instead of 0: the "
+         "surface's P = 0 this far above their centres (a still lattice's top row is half a spacing below it)",
+         def.surface_depth, keyRange(0.0, 2.0), [](D& d, double v) { d.sim.surface_depth = v; }},
+    Choice{"surface_gradient",
+           "gradient = minimum, on free-surface particles: n0 (eq 4 as written, d/n0) or own_density "
+           "(d/max(n_i, n0/2): their one-sided sum falls short, by half on a flat surface)",
+           def.surface_gradient_own_density ? "own_density" : "n0", {"n0", "own_density"},
+           [](D& d, const std::string& v) { d.sim.surface_gradient_own_density = v == "own_density"; }},
+    Choice{"free_surface_pressure",
+           "free-surface particles (eq 13): dirichlet (P fixed, the seed's) or solved (unknowns of eq 9, "
+           "the kernel's empty part taken as air at the surface's P, the source's rate term alone)",
+           def.pressure.surface_solved ? "solved" : "dirichlet", {"dirichlet", "solved"},
+           [](D& d, const std::string& v) { d.sim.pressure.surface_solved = v == "solved"; }},
+  };
+}
+
+// Stabilisation (collision, shifting), the particle order and the neighbour
+// search.
+std::vector<KeyEntry<D>> stabilizationKeys() {
+  const SimulationSettings def{};
+  return {
+    Real{"dynamic_stabilization", "l0",
+         "pairs closer than this get the relative normal velocity that parts them to it in one step "
+         "(after Tsuruta, Khayyer & Gotoh 2013); 0: off",
+         def.dynamic_stabilization, keyRange(0.0, 1.0), [](D& d, double v) { d.sim.dynamic_stabilization = v; }},
+    Flag{"collision", "Koshizuka's collision model against clustering", def.collision.enabled,
+         [](D& d, bool v) { d.sim.collision.enabled = v; }},
+    Real{"collision_distance", "l0", "collision distance alpha l0", def.collision.distance, keyRange(0.01, 1.0),
+         [](D& d, double v) { d.sim.collision.distance = v; }},
+    Real{"collision_restitution", "", "restitution coefficient e of collisions", def.collision.restitution,
+         keyRange(0.0, 1.0), [](D& d, double v) { d.sim.collision.restitution = v; }},
+    Flag{"shifting",
+         "particle shifting after the corrector (Xu, Stansby & Laurence 2009); free-surface particles "
+         "are not shifted",
+         def.shifting.enabled, [](D& d, bool v) { d.sim.shifting.enabled = v; }},
+    Real{"shifting_coefficient", "", "C of the shift C u_max dt sum (rbar/r)^2 n_ij (Xu et al.: 0.01-0.1)",
+         def.shifting.coefficient, keyRange(0.0, 1.0), [](D& d, double v) { d.sim.shifting.coefficient = v; }},
+    Flag{"shifting_surface_band",
+         "shift the fluid particles with a free-surface neighbour too (their sum points up, toward the "
+         "surface, and lifts them into it); false: only deeper particles are shifted",
+         def.shifting.surface_band, [](D& d, bool v) { d.sim.shifting.surface_band = v; }},
+    Flag{"shifting_local_speed",
+         "scale each particle's shift by its own speed |u_i| dt (Lind et al. 2012) instead of the "
+         "largest fluid speed u_max dt (Xu et al. 2009)",
+         def.shifting.local_speed, [](D& d, bool v) { d.sim.shifting.local_speed = v; }},
+    Real{"collision_overlap", "l0",
+         "pairs closer than this are moved apart to it, positions only (0: off); parts particles the "
+         "velocity rule cannot, lying on top of each other with the same velocity",
+         def.collision.overlap, keyRange(0.0, 1.0), [](D& d, double v) { d.sim.collision.overlap = v; }},
+    Int{"reorder_interval", "steps", "reorder fluid particles by cell every N steps (0: never)",
+        def.reorder_interval, keyRange(0, 1000000000), [](D& d, int v) { d.sim.reorder_interval = v; }},
+    Real{"neighbor_skin", "l0", "neighbour list radius beyond re_laplacian", def.neighbor_skin,
+         keyRange(0.0, 2.0), [](D& d, double v) { d.sim.neighbor_skin = v; }},
+  };
+}
+
+// One [solver] section, its keys in the order of the four groups above.
+KeySection<D> solverKeys() {
+  KeySection<D> s{"solver", {}};
+  for (auto part : {kernelKeys(), pressureKeys(), gradientKeys(), stabilizationKeys()})
+    s.keys.insert(s.keys.end(), part.begin(), part.end());
+  return s;
 }
 
 KeySection<D> timeKeys() {
