@@ -590,6 +590,102 @@ TEST(SceneBuild, StillTankHasNoDriver) {
 // the method a default-constructed SimulationSettings describes, field by
 // field, so the library used directly and the command line agree. Fails when
 // a key's declared default and its struct field drift apart.
+// The one-value sections are checked key by key in the order `mps2d options`
+// lists them (app/scene_keys.cpp), and the checks that involve two keys come
+// after every single-key check: with two bad values, the first listed is the
+// one reported.
+TEST(SceneParse, SingleKeyChecksRunInListingOrderBeforeCrossKeyChecks) {
+  EXPECT_TRUE(has(inputErrorOf(sceneText(), {"fluid.viscosity=5", "fluid.density=-1"}), "key 'fluid.density' = '-1'"));
+  EXPECT_TRUE(has(inputErrorOf(sceneText(), {"solver.beta=2", "domain.max_particles=0"}),
+                  "key 'domain.max_particles' = '0'"));
+  EXPECT_TRUE(has(inputErrorOf(sceneText(), {"solver.re_laplacian=2", "solver.re_number_density=3", "solver.beta=2"}),
+                  "key 'solver.beta' = '2'"));
+  EXPECT_TRUE(has(inputErrorOf(sceneText(), {"solver.re_laplacian=2", "solver.re_number_density=3"}),
+                  "key 'solver.re_laplacian' = '2': must not be smaller than solver.re_number_density"));
+}
+
+// Each table entry stores its value in its own field: a value other than the
+// default, given for a key, reaches the field the key names (a setter that
+// wrote the wrong field would leave the default there).
+TEST(SceneParse, EachKeyReachesItsField) {
+  const auto d = parseScene(sceneText("l0 = 0.01\ngravity_x = 0.5\ngravity_y = -9.7\n",
+                                      "kernel = koshizuka\nre_number_density = 3.3\nre_laplacian = 3.6\n"
+                                      "reference_lattice = hexagonal\nbeta = 0.95\ndummy_pressure = none\n"
+                                      "surface_count_ratio = 0.8\nsurface_asymmetry = 0.2\nsource = standard\n"
+                                      "relaxation = 0.5\ngamma = 0.02\ncompressibility = 1e-9\n"
+                                      "compressibility_form = continuity\ncg_tolerance = 1e-7\n"
+                                      "cg_max_iterations = 777\nlinear_solver = cg_ichol\nauto_amg_unknowns = 1234\n"
+                                      "amg_strong_threshold = 0.4\namg_reuse_steps = 7\namg_rebuild_growth = 3\n"
+                                      "amg_cycle = hypre\nclip_negative_pressure = false\nclip_negative_dummy_pressure = true\n"
+                                      "gradient_minimum_weight = 0.3\nsurface_depth = 0.25\n"
+                                      "surface_gradient = own_density\nfree_surface_pressure = solved\n"
+                                      "dynamic_stabilization = 0.4\ncollision = false\ncollision_distance = 0.7\n"
+                                      "collision_restitution = 0.3\nshifting = true\nshifting_coefficient = 0.05\n"
+                                      "shifting_surface_band = true\nshifting_local_speed = true\n"
+                                      "collision_overlap = 0.3\nreorder_interval = 17\nneighbor_skin = 0.4\n",
+                                      "end_time = 0.2\ndt = 0.0005\nadaptive = true\ncourant = 0.15\ndt_min = 1e-6\n",
+                                      "\n[fluid]\nviscosity = 2e-6\n\n[health]\nmax_courant = 0.4\n"
+                                      "max_energy_gain = 5\n\n[output]\nsnapshot_interval = 0.02\n"
+                                      "series_every = 3\nstem = other\ncheckpoint_interval = 0.1\n"
+                                      "checkpoint_wall_interval = 60\ncompression = 4\n"),
+                            kName);
+  const SimulationSettings& s = d.sim;
+  EXPECT_EQ(s.l0, 0.01);
+  EXPECT_EQ(s.gravity, Vec2(0.5, -9.7));
+  EXPECT_EQ(s.viscosity, 2e-6);
+  EXPECT_EQ(s.kernel, kernelFromName("koshizuka"));
+  EXPECT_EQ(s.re_n, 3.3);
+  EXPECT_EQ(s.re_lap, 3.6);
+  EXPECT_EQ(s.reference_lattice, referenceLatticeFromName("hexagonal"));
+  EXPECT_EQ(s.beta, 0.95);
+  EXPECT_FALSE(s.neumann_dummies);
+  EXPECT_EQ(s.surface_count_ratio, 0.8);
+  EXPECT_EQ(s.surface_asymmetry, 0.2);
+  EXPECT_EQ(s.pressure.source, SourceTerm::Standard);
+  EXPECT_EQ(s.pressure.relaxation, 0.5);
+  EXPECT_EQ(s.pressure.gamma, 0.02);
+  EXPECT_EQ(s.pressure.compressibility, 1e-9);
+  EXPECT_TRUE(s.pressure.compressibility_continuity);
+  EXPECT_EQ(s.pressure.cg_tolerance, 1e-7);
+  EXPECT_EQ(s.pressure.cg_max_iterations, 777);
+  EXPECT_EQ(s.pressure.linear_solver, "cg_ichol");
+  EXPECT_EQ(s.pressure.auto_amg_unknowns, 1234u);
+  EXPECT_EQ(s.pressure.amg_strong_threshold, 0.4);
+  EXPECT_EQ(s.pressure.amg_reuse_steps, 7);
+  EXPECT_EQ(s.pressure.amg_rebuild_growth, 3.0);
+  EXPECT_FALSE(s.pressure.amg_threaded_cycle);
+  EXPECT_FALSE(s.pressure.clip_negative);
+  EXPECT_TRUE(s.clip_dummy_pressure);
+  EXPECT_EQ(s.gradient_minimum_weight, 0.3);
+  EXPECT_EQ(s.surface_depth, 0.25);
+  EXPECT_TRUE(s.surface_gradient_own_density);
+  EXPECT_TRUE(s.pressure.surface_solved);
+  EXPECT_EQ(s.dynamic_stabilization, 0.4);
+  EXPECT_FALSE(s.collision.enabled);
+  EXPECT_EQ(s.collision.distance, 0.7);
+  EXPECT_EQ(s.collision.restitution, 0.3);
+  EXPECT_TRUE(s.shifting.enabled);
+  EXPECT_EQ(s.shifting.coefficient, 0.05);
+  EXPECT_TRUE(s.shifting.surface_band);
+  EXPECT_TRUE(s.shifting.local_speed);
+  EXPECT_EQ(s.collision.overlap, 0.3);
+  EXPECT_EQ(s.reorder_interval, 17);
+  EXPECT_EQ(s.neighbor_skin, 0.4);
+  EXPECT_EQ(d.end_time, 0.2);
+  EXPECT_EQ(s.time.dt, 0.0005);
+  EXPECT_TRUE(s.time.adaptive);
+  EXPECT_EQ(s.time.courant, 0.15);
+  EXPECT_EQ(s.time.dt_min, 1e-6);
+  EXPECT_EQ(s.health.max_courant, 0.4);
+  EXPECT_EQ(s.health.max_energy_gain, 5.0);
+  EXPECT_EQ(d.output.snapshot_interval, 0.02);
+  EXPECT_EQ(d.output.series_every, 3);
+  EXPECT_EQ(d.output.stem, "other");
+  EXPECT_EQ(d.output.checkpoint_interval, 0.1);
+  EXPECT_EQ(d.output.checkpoint_wall_interval, 60.0);
+  EXPECT_EQ(d.output.compression, 4);
+}
+
 TEST(SceneParse, UnsetKeysGiveTheLibrarysDefaultSettings) {
   const SimulationSettings def{};
   const SimulationSettings s = parseScene(sceneText(), kName).sim;
