@@ -52,9 +52,101 @@ bool solvedSurface(const Particles& p, const PressureSettings& s, std::size_t i)
 }
 }  // namespace
 
-void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const KernelConstants& kc,
-                              const PressureSettings& s, const DummyPressure& dummies, double dt) {
-  nb.requireDistances("the pressure equation's assembly");
+namespace {
+
+/// b_i of the source picked (header): dn the density deviation's term of eq 9.
+double sourceTerm(const PressureSettings& s, const Particles& p, const KernelConstants& kc,
+                  const std::vector<double>& div, std::size_t i, double dt) {
+  const double dn = p.free_surface[i] ? 0.0 : (p.number_density[i] - kc.n0) / (kc.n0 * dt * dt);  // (header)
+  switch (s.source) {
+    case SourceTerm::Standard: return s.relaxation * dn;
+    case SourceTerm::TanakaMasunaga: return -div[i] / dt + s.gamma * dn;
+    case SourceTerm::HigherOrder: return div[i] / (kc.n0 * dt) + s.gamma * dn;
+    case SourceTerm::ErrorCompensating: {
+      const double e = (p.number_density[i] - kc.n0) / kc.n0;
+      const double hs = div[i] / (kc.n0 * dt);
+      return (1.0 + std::abs(e)) * hs + std::abs(dt * div[i] / kc.n0) * dn;
+    }
+  }
+  return 0.0;
+}
+
+/// Insertion sort by column: the search lists a particle's neighbours cell
+/// by cell and the fluid is kept in cell order (Simulation's reordering), so
+/// a row is nearly sorted and this is close to one pass.
+void sortByColumn(std::vector<std::pair<int, double>>& row) {
+  for (std::size_t a = 1; a < row.size(); ++a) {
+    const auto e = row[a];
+    std::size_t b = a;
+    for (; b > 0 && row[b - 1].first > e.first; --b) row[b] = row[b - 1];
+    row[b] = e;
+  }
+}
+
+/// One row of eq 9 (the Laplacian of eq 6 with the density of each pair,
+/// dummies by the Neumann condition, free-surface neighbours at their
+/// Dirichlet value).
+struct RowAssembly {
+  const Particles& p;
+  const NeighborList& nb;
+  const KernelConstants& kc;
+  const PressureSettings& s;
+  const DummyPressure& dummies;
+  const std::vector<long>& row_of;
+  double c;            ///< 2 d / (lambda n0) of eq 6
+  double diag_extra;   ///< the compressibility's alpha / dt^2
+  double known_extra;  ///< its P^n part in the continuity form
+
+  /// Particle i's row (row r): its coefficients into `row`, sorted by
+  /// column, and the known part of the right-hand side. `pinned` when i has
+  /// no neighbour: an unknown with none would make A singular, so its row is
+  /// P_i = 0.
+  double operator()(std::size_t i, std::size_t r, std::vector<std::pair<int, double>>& row, bool& pinned) const {
+    row.clear();
+    double diag = diag_extra, known = known_extra * p.pressure[i];
+    double filled = 0.0;  // sum_j w_ij over every neighbour: the kernel's part particles fill
+    for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
+      const auto j = nb.index[k];
+      // The stored distance decides: w = 0 from re_lap on (no position is read).
+      const double w = weight(kc.type, nb.dist[k], kc.re_lap);
+      if (w <= 0.0) continue;
+      filled += w;
+      const bool dummy = !carriesPressure(p.role[j]);
+      if (dummy && !dummies.neumann) continue;
+      const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
+      if (dummy) {
+        if (dummies.dry(p, j)) {
+          diag += a;  // P_j the free surface's value
+          known += a * dummies.surfacePressure(p, j);
+        } else {
+          // a (P_i - P_j) with P_j - P_i known: moves to the right-hand side.
+          known += a * dummies.differenceFrom(p, i, j);
+        }
+        continue;
+      }
+      diag += a;  // a free-surface neighbour contributes its Dirichlet value
+      if (row_of[j] >= 0)
+        row.emplace_back(static_cast<int>(row_of[j]), -a);
+      else
+        known += a * s.surface_head * p.density[j];
+    }
+    if (p.free_surface[i]) {
+      // Solved surface (header): the empty part of the kernel is air at the Dirichlet value.
+      const double a = c * std::max(0.0, kc.n0_lap - filled) / p.density[i];
+      diag += a;
+      known += a * s.surface_head * p.density[i];
+    }
+    pinned = diag <= 0.0;
+    if (pinned) diag = 1.0;
+    row.emplace_back(static_cast<int>(r), diag);
+    sortByColumn(row);
+    return known;
+  }
+};
+
+}  // namespace
+
+void PressureSolver::numberUnknowns(const Particles& p, const PressureSettings& s) {
   const std::size_t N = p.size();
   row_of_.assign(N, -1);
   particle_of_row_.clear();
@@ -65,12 +157,18 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
       particle_of_row_.push_back(i);
       key_of_row_.push_back(p.id[i]);
     }
+}
+
+void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const KernelConstants& kc,
+                              const PressureSettings& s, const DummyPressure& dummies, double dt) {
+  nb.requireDistances("the pressure equation's assembly");
+  numberUnknowns(p, s);
   const std::size_t M = particle_of_row_.size();
-  const double c = 2.0 * kDim / (kc.lambda * kc.n0_lap);  // eq 6
   const double diag_extra = s.compressibility / (dt * dt);
   // The continuity form's alpha P^n / dt^2 (header); P^n is the pressure this
   // particle carried at the end of the last step.
-  const double known_extra = s.compressibility_continuity ? diag_extra : 0.0;
+  const RowAssembly assembleRow{p, nb, kc, s, dummies, row_of_, 2.0 * kDim / (kc.lambda * kc.n0_lap),  // eq 6
+                                diag_extra, s.compressibility_continuity ? diag_extra : 0.0};
 
   if (s.source != SourceTerm::Standard) {
     const bool shift = dummies.neumann;
@@ -80,21 +178,6 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
     else
       numberDensityRate(p, nb, kc, g_dt, shift ? dt : 0.0, div_);
   }
-  // b_i of the source picked (header): dn the density deviation's term of eq 9.
-  auto source = [&](std::size_t i) {
-    const double dn = p.free_surface[i] ? 0.0 : (p.number_density[i] - kc.n0) / (kc.n0 * dt * dt);  // (header)
-    switch (s.source) {
-      case SourceTerm::Standard: return s.relaxation * dn;
-      case SourceTerm::TanakaMasunaga: return -div_[i] / dt + s.gamma * dn;
-      case SourceTerm::HigherOrder: return div_[i] / (kc.n0 * dt) + s.gamma * dn;
-      case SourceTerm::ErrorCompensating: {
-        const double e = (p.number_density[i] - kc.n0) / kc.n0;
-        const double hs = div_[i] / (kc.n0 * dt);
-        return (1.0 + std::abs(e)) * hs + std::abs(dt * div_[i] / kc.n0) * dn;
-      }
-    }
-    return 0.0;
-  };
 
   // One pass over the neighbour list writes every row into room for all its
   // neighbours (row r of particle i starts at cap[r], the sum of the list
@@ -115,53 +198,8 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
 #pragma omp for schedule(static)
     for (std::size_t r = 0; r < M; ++r) {
       const std::size_t i = particle_of_row_[r];
-      row.clear();
-      double diag = diag_extra, known = known_extra * p.pressure[i];
-      double filled = 0.0;  // sum_j w_ij over every neighbour: the kernel's part particles fill
-      for (std::size_t k = nb.begin(i); k < nb.end(i); ++k) {
-        const auto j = nb.index[k];
-        // The stored distance decides: w = 0 from re_lap on (no position is read).
-        const double w = weight(kc.type, nb.dist[k], kc.re_lap);
-        if (w <= 0.0) continue;
-        filled += w;
-        const bool dummy = !carriesPressure(p.role[j]);
-        if (dummy && !dummies.neumann) continue;
-        const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
-        if (dummy) {
-          if (dummies.dry(p, j)) {
-            diag += a;  // P_j the free surface's value
-            known += a * dummies.surfacePressure(p, j);
-          } else {
-            // a (P_i - P_j) with P_j - P_i known: moves to the right-hand side.
-            known += a * dummies.differenceFrom(p, i, j);
-          }
-          continue;
-        }
-        diag += a;  // a free-surface neighbour contributes its Dirichlet value
-        if (row_of_[j] >= 0)
-          row.emplace_back(static_cast<int>(row_of_[j]), -a);
-        else
-          known += a * s.surface_head * p.density[j];
-      }
-      if (p.free_surface[i]) {
-        // Solved surface (header): the empty part of the kernel is air at the Dirichlet value.
-        const double a = c * std::max(0.0, kc.n0_lap - filled) / p.density[i];
-        diag += a;
-        known += a * s.surface_head * p.density[i];
-      }
-      // An unknown with no neighbour at all would make A singular: pin it to 0.
-      const bool pinned = diag <= 0.0;
-      if (pinned) diag = 1.0;
-      row.emplace_back(static_cast<int>(r), diag);
-      // Insertion sort by column: the search lists a particle's neighbours
-      // cell by cell and the fluid is kept in cell order (Simulation's
-      // reordering), so a row is nearly sorted and this is close to one pass.
-      for (std::size_t a = 1; a < row.size(); ++a) {
-        const auto e = row[a];
-        std::size_t b = a;
-        for (; b > 0 && row[b - 1].first > e.first; --b) row[b] = row[b - 1];
-        row[b] = e;
-      }
+      bool pinned = false;
+      const double known = assembleRow(i, r, row, pinned);
       std::size_t at = cap[r];
       for (const auto& [col, v] : row) {
         col_tmp_[at] = col;
@@ -169,9 +207,14 @@ void PressureSolver::assemble(const Particles& p, const NeighborList& nb, const 
         ++at;
       }
       nnz[r + 1] = static_cast<int>(row.size());
-      b_[static_cast<Eigen::Index>(r)] = pinned ? 0.0 : known + source(i);
+      b_[static_cast<Eigen::Index>(r)] = pinned ? 0.0 : known + sourceTerm(s, p, kc, div_, i, dt);
     }
   }
+  packRows(cap, nnz);
+}
+
+void PressureSolver::packRows(const std::vector<std::size_t>& cap, std::vector<int>& nnz) {
+  const std::size_t M = particle_of_row_.size();
   for (std::size_t r = 0; r < M; ++r) nnz[r + 1] += nnz[r];
   A_.resize(static_cast<Eigen::Index>(M), static_cast<Eigen::Index>(M));
   A_.resizeNonZeros(nnz[M]);

@@ -148,6 +148,10 @@ class PressureSolver {
  private:
   SparseMatrixR A_;
   Eigen::VectorXd b_, x_;
+  /// Rows of eq 9 for the particles that carry an unknown pressure.
+  void numberUnknowns(const Particles& p, const PressureSettings& s);
+  /// The assembled rows (room cap[r] for row r, nnz[r + 1] used) into A.
+  void packRows(const std::vector<std::size_t>& cap, std::vector<int>& nnz);
   std::vector<long> row_of_;
   std::vector<std::size_t> particle_of_row_;
   RowKeys key_of_row_;  ///< particle id of each unknown: lets cg_amg map a kept hierarchy onto new rows
