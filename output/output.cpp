@@ -97,6 +97,48 @@ class WriteTimer {
 /// 2^53: doubles up to this are whole numbers exactly as int64.
 constexpr double kLargestExactInteger = 9007199254740992.0;
 
+/// File access without HDF5's file locking (where the library has the
+/// switch): readers may look at the file while the run goes on.
+Hid fileAccessWithoutLocking() {
+  Hid fapl(checkId(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"), H5Pclose);
+#if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || H5_VERSION_GE(1, 12, 1)
+  checkErr(H5Pset_file_locking(fapl.get(), false, true), "H5Pset_file_locking");
+#endif
+  return fapl;
+}
+
+/// The metadata's own consistency: one unit per column, a level in 0..9,
+/// bodies and properties with plain, unique names. std::invalid_argument.
+void checkMetadata(const RunMetadata& meta, std::size_t columns) {
+  if (meta.series.size() != columns)
+    throw std::invalid_argument("RunWriter: " + std::to_string(meta.series.size()) + " series units for " +
+                                std::to_string(columns) + " columns");
+  if (meta.compression < 0 || meta.compression > 9)
+    throw std::invalid_argument("RunWriter: compression level " + std::to_string(meta.compression) +
+                                " is not in 0..9");
+  std::set<std::string> seen;
+  for (const auto& b : meta.bodies) {
+    validateLinkName(b.name, "body");
+    if (!seen.insert(b.name).second) throw std::invalid_argument("RunWriter: duplicate body '" + b.name + "'");
+    std::set<std::string> props;
+    for (const auto& q : b.properties) {
+      validateLinkName(q.name, "body property");
+      if (!props.insert(q.name).second)
+        throw std::invalid_argument("RunWriter: duplicate property '" + q.name + "' of body '" + b.name + "'");
+    }
+  }
+}
+
+void makeOutputDirectory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw std::runtime_error("RunWriter: cannot create output directory '" + dir.string() + "': " + ec.message());
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error("RunWriter: cannot create output directory '" + dir.string() +
+                             "': " + (ec ? ec.message() : std::string("exists and is not a directory")));
+}
+
 }  // namespace
 
 // ==================================================================== Impl
@@ -134,6 +176,11 @@ struct RunWriter::Impl {
   void requireOpen(const char* fn) const {
     if (!open) throw std::logic_error(std::string("RunWriter::") + fn + ": writer is closed");
   }
+  void createSeries(const RunMetadata& meta);
+  void reopenSeries(std::size_t series_rows);
+  void reopenSnapshots(std::size_t snapshots);
+  void cutCsv(std::size_t series_rows);
+  void createBodies(const RunMetadata& meta);
   void createSnapshotIndex();
   void appendSnapshotIndex(double time, long step);
   void writeSeriesBuffer();
@@ -147,49 +194,15 @@ struct RunWriter::Impl {
 void RunWriter::Impl::create(const fs::path& outdir, const std::string& stem_, const RunMetadata& meta,
                              const std::vector<std::string>& cols) {
   setPaths(outdir, stem_, cols);
-  if (meta.series.size() != columns.size())
-    throw std::invalid_argument("RunWriter: " + std::to_string(meta.series.size()) + " series units for " +
-                                std::to_string(columns.size()) + " columns");
-  if (meta.compression < 0 || meta.compression > 9)
-    throw std::invalid_argument("RunWriter: compression level " + std::to_string(meta.compression) +
-                                " is not in 0..9");
-  {
-    std::set<std::string> seen;
-    for (const auto& b : meta.bodies) {
-      validateLinkName(b.name, "body");
-      if (!seen.insert(b.name).second) throw std::invalid_argument("RunWriter: duplicate body '" + b.name + "'");
-      std::set<std::string> props;
-      for (const auto& q : b.properties) {
-        validateLinkName(q.name, "body property");
-        if (!props.insert(q.name).second)
-          throw std::invalid_argument("RunWriter: duplicate property '" + q.name + "' of body '" + b.name + "'");
-      }
-    }
-  }
+  checkMetadata(meta, columns.size());
   compression = meta.compression;
   group_names = meta.group_names;
-
-  // Directory.
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec)
-    throw std::runtime_error("RunWriter: cannot create output directory '" + dir.string() + "': " + ec.message());
-  if (!fs::is_directory(dir, ec))
-    throw std::runtime_error("RunWriter: cannot create output directory '" + dir.string() +
-                             "': " + (ec ? ec.message() : std::string("exists and is not a directory")));
+  makeOutputDirectory(dir);
 
   // HDF5 file.
-  {
-    Hid fapl(checkId(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"), H5Pclose);
-#if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || H5_VERSION_GE(1, 12, 1)
-    // No file locking: readers may look at the file while the run goes on.
-    checkErr(H5Pset_file_locking(fapl.get(), false, true), "H5Pset_file_locking");
-#endif
-    const hid_t f = H5Fcreate(h5.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
-    if (f < 0)
-      throw std::runtime_error("RunWriter: cannot create HDF5 file '" + h5.string() + "': " + h5ErrorText());
-    file = Hid(f, H5Fclose);
-  }
+  const hid_t f = H5Fcreate(h5.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fileAccessWithoutLocking().get());
+  if (f < 0) throw std::runtime_error("RunWriter: cannot create HDF5 file '" + h5.string() + "': " + h5ErrorText());
+  file = Hid(f, H5Fclose);
   const hid_t root = file.get();
   writeStringAttr(root, "scene", meta.scene_text);
   writeStringAttr(root, "options", meta.options_text);
@@ -198,56 +211,9 @@ void RunWriter::Impl::create(const fs::path& outdir, const std::string& stem_, c
   writeStringAttr(root, "status", "running");
   writeScalarAttr(root, "compression", H5T_STD_I32LE, H5T_NATIVE_INT32, static_cast<std::int32_t>(compression));
   writeStringArrayAttr(root, "group_names", group_names);
-
-  {
-    Hid g(checkId(H5Gcreate2(root, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 /series"),
-          H5Gclose);
-    writeStringArrayAttr(g.get(), "columns", columns);
-    const hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = 1024;
-    Hid space = makeSpace(1, &dims, &maxdims);
-    // Uncompressed whatever the level: the last chunk is rewritten as rows
-    // come, and a compressed chunk that grows is moved; HDF5 reuses the
-    // space it leaves after the last flush, where a killed run's file still
-    // points, and the resume would read garbage. A fixed-size chunk is
-    // rewritten in place.
-    Hid real_dcpl = compressedLayout(1, &chunk, 0), int_dcpl = compressedLayout(1, &chunk, 0);
-    for (const hid_t dcpl : {real_dcpl.get(), int_dcpl.get()})
-      checkErr(H5Pset_chunk(dcpl, 1, &chunk), "H5Pset_chunk");  // also uncompressed: extendible
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    checkErr(H5Pset_fill_value(real_dcpl.get(), H5T_NATIVE_DOUBLE, &nan), "H5Pset_fill_value");
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      const bool integer = meta.series[c].integer;
-      integer_column.push_back(integer);
-      series.emplace_back(checkId(H5Dcreate2(g.get(), columns[c].c_str(), integer ? H5T_STD_I64LE : H5T_IEEE_F64LE,
-                                             space.get(), H5P_DEFAULT, integer ? int_dcpl.get() : real_dcpl.get(),
-                                             H5P_DEFAULT),
-                                  "H5Dcreate2 /series/" + columns[c]),
-                          H5Dclose);
-      writeStringAttr(series.back().get(), "units", meta.series[c].unit);
-    }
-  }
+  createSeries(meta);
   createSnapshotIndex();
-  {
-    Hid g(checkId(H5Gcreate2(root, "bodies", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 /bodies"),
-          H5Gclose);
-    for (const auto& b : meta.bodies) {
-      const std::string where = "/bodies/" + b.name;
-      Hid bg(checkId(H5Gcreate2(g.get(), b.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 " + where),
-             H5Gclose);
-      writeStringAttr(bg.get(), "model", b.model);
-      writeScalarAttr(bg.get(), "group", H5T_STD_I32LE, H5T_NATIVE_INT32, static_cast<std::int32_t>(b.group));
-      for (const auto& q : b.properties) {
-        Hid space = scalarSpace();
-        Hid ds(checkId(H5Dcreate2(bg.get(), q.name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                                  H5P_DEFAULT),
-                       "H5Dcreate2 " + where + "/" + q.name),
-               H5Dclose);
-        checkErr(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &q.value),
-                 "H5Dwrite " + where + "/" + q.name);
-        writeStringAttr(ds.get(), "units", q.unit);
-      }
-    }
-  }
+  createBodies(meta);
   snapshots_group = Hid(checkId(H5Gcreate2(root, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                                 "H5Gcreate2 /snapshots"),
                         H5Gclose);
@@ -263,6 +229,60 @@ void RunWriter::Impl::create(const fs::path& outdir, const std::string& stem_, c
   open = true;
   flushData();
   writeXdmf();
+}
+
+/// /series: one extendible dataset per column, with its unit.
+void RunWriter::Impl::createSeries(const RunMetadata& meta) {
+  const hid_t root = file.get();
+  Hid g(checkId(H5Gcreate2(root, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 /series"),
+        H5Gclose);
+  writeStringArrayAttr(g.get(), "columns", columns);
+  const hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = 1024;
+  Hid space = makeSpace(1, &dims, &maxdims);
+  // Uncompressed whatever the level: the last chunk is rewritten as rows
+  // come, and a compressed chunk that grows is moved; HDF5 reuses the
+  // space it leaves after the last flush, where a killed run's file still
+  // points, and the resume would read garbage. A fixed-size chunk is
+  // rewritten in place.
+  Hid real_dcpl = compressedLayout(1, &chunk, 0), int_dcpl = compressedLayout(1, &chunk, 0);
+  for (const hid_t dcpl : {real_dcpl.get(), int_dcpl.get()})
+    checkErr(H5Pset_chunk(dcpl, 1, &chunk), "H5Pset_chunk");  // also uncompressed: extendible
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  checkErr(H5Pset_fill_value(real_dcpl.get(), H5T_NATIVE_DOUBLE, &nan), "H5Pset_fill_value");
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const bool integer = meta.series[c].integer;
+    integer_column.push_back(integer);
+    series.emplace_back(checkId(H5Dcreate2(g.get(), columns[c].c_str(), integer ? H5T_STD_I64LE : H5T_IEEE_F64LE,
+                                           space.get(), H5P_DEFAULT, integer ? int_dcpl.get() : real_dcpl.get(),
+                                           H5P_DEFAULT),
+                                "H5Dcreate2 /series/" + columns[c]),
+                        H5Dclose);
+    writeStringAttr(series.back().get(), "units", meta.series[c].unit);
+  }
+}
+
+/// /bodies/NAME: each body's model, particle group and properties.
+void RunWriter::Impl::createBodies(const RunMetadata& meta) {
+  const hid_t root = file.get();
+  Hid g(checkId(H5Gcreate2(root, "bodies", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 /bodies"),
+        H5Gclose);
+  for (const auto& b : meta.bodies) {
+    const std::string where = "/bodies/" + b.name;
+    Hid bg(checkId(H5Gcreate2(g.get(), b.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 " + where),
+           H5Gclose);
+    writeStringAttr(bg.get(), "model", b.model);
+    writeScalarAttr(bg.get(), "group", H5T_STD_I32LE, H5T_NATIVE_INT32, static_cast<std::int32_t>(b.group));
+    for (const auto& q : b.properties) {
+      Hid space = scalarSpace();
+      Hid ds(checkId(H5Dcreate2(bg.get(), q.name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                                H5P_DEFAULT),
+                     "H5Dcreate2 " + where + "/" + q.name),
+             H5Dclose);
+      checkErr(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &q.value),
+               "H5Dwrite " + where + "/" + q.name);
+      writeStringAttr(ds.get(), "units", q.unit);
+    }
+  }
 }
 
 void RunWriter::Impl::setPaths(const fs::path& outdir, const std::string& stem_, const std::vector<std::string>& cols) {
@@ -283,86 +303,28 @@ std::string RunWriter::Impl::csvHeader() const {
 }
 
 namespace {
-
-/// Appends `n` values of `mem_type` to the 1-D extendible dataset `ds` that
-/// holds `len` values now.
-}  // namespace
-
-namespace {
-
+/// A file of an unfinished run that cannot be continued: std::runtime_error
+/// naming it and why.
+[[noreturn]] void cannotContinue(const fs::path& f, const std::string& why) {
+  throw std::runtime_error("RunWriter: cannot continue '" + f.string() + "': " + why);
+}
 }  // namespace
 
 void RunWriter::Impl::reopen(const fs::path& outdir, const std::string& stem_, const std::vector<std::string>& cols,
                              std::size_t series_rows, std::size_t snapshots) {
   setPaths(outdir, stem_, cols);
-  auto bad = [&](const fs::path& f, const std::string& why) {
-    throw std::runtime_error("RunWriter: cannot continue '" + f.string() + "': " + why);
-  };
   std::error_code ec;
-  if (!fs::is_regular_file(h5, ec)) bad(h5, "no such file");
-  if (!fs::is_regular_file(csv, ec)) bad(csv, "no such file");
-  {
-    Hid fapl(checkId(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"), H5Pclose);
-#if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || H5_VERSION_GE(1, 12, 1)
-    checkErr(H5Pset_file_locking(fapl.get(), false, true), "H5Pset_file_locking");
-#endif
-    const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDWR, fapl.get());
-    if (f < 0) bad(h5, "cannot open the HDF5 file read-write: " + h5ErrorText());
-    file = Hid(f, H5Fclose);
-  }
+  if (!fs::is_regular_file(h5, ec)) cannotContinue(h5, "no such file");
+  if (!fs::is_regular_file(csv, ec)) cannotContinue(csv, "no such file");
+  const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDWR, fileAccessWithoutLocking().get());
+  if (f < 0) cannotContinue(h5, "cannot open the HDF5 file read-write: " + h5ErrorText());
+  file = Hid(f, H5Fclose);
   const hid_t root = file.get();
   try {
     compression = readScalarAttr<std::int32_t>(root, "compression", H5T_NATIVE_INT32);
     group_names = readStringArrayAttr(root, "group_names");
-    Hid g(checkId(H5Gopen2(root, "series", H5P_DEFAULT), "H5Gopen2 /series"), H5Gclose);
-    if (readStringArrayAttr(g.get(), "columns") != columns) bad(h5, "its /series columns are not this run's");
-    for (const auto& c : columns) {
-      series.emplace_back(checkId(H5Dopen2(g.get(), c.c_str(), H5P_DEFAULT), "H5Dopen2 /series/" + c), H5Dclose);
-      Hid type(checkId(H5Dget_type(series.back().get()), "H5Dget_type /series/" + c), H5Tclose);
-      integer_column.push_back(H5Tget_class(type.get()) == H5T_INTEGER);
-      const hsize_t len = datasetLength(series.back().get(), "/series/" + c);
-      if (len < series_rows)
-        bad(h5, "/series/" + c + " has " + std::to_string(len) + " rows, the checkpoint needs " +
-                    std::to_string(series_rows));
-      const hsize_t keep = series_rows;
-      checkErr(H5Dset_extent(series.back().get(), &keep), "H5Dset_extent /series/" + c);
-    }
-    rows_written = series_rows;
-
-    snapshots_group = Hid(checkId(H5Gopen2(root, "snapshots", H5P_DEFAULT), "H5Gopen2 /snapshots"), H5Gclose);
-    const hid_t sg = snapshots_group.get();
-    for (std::size_t i = 0;; ++i) {
-      const std::string name = snapshotName(i);
-      const htri_t ex = H5Lexists(sg, name.c_str(), H5P_DEFAULT);
-      checkErr(ex < 0 ? -1 : 0, "H5Lexists /snapshots/" + name);
-      if (i < snapshots) {
-        if (ex == 0)
-          bad(h5, "it has " + std::to_string(i) + " snapshots, the checkpoint needs " + std::to_string(snapshots));
-        Hid s(checkId(H5Gopen2(sg, name.c_str(), H5P_DEFAULT), "H5Gopen2 /snapshots/" + name), H5Gclose);
-        const double time = readScalarAttr<double>(s.get(), "time", H5T_NATIVE_DOUBLE);
-        const auto step = readScalarAttr<std::int64_t>(s.get(), "step", H5T_NATIVE_INT64);
-        Hid ds(checkId(H5Dopen2(s.get(), "position", H5P_DEFAULT), "H5Dopen2 /snapshots/" + name + "/position"),
-               H5Dclose);
-        Hid sp(checkId(H5Dget_space(ds.get()), "H5Dget_space"), H5Sclose);
-        hsize_t dims[2] = {0, 0};
-        checkErr(H5Sget_simple_extent_dims(sp.get(), dims, nullptr) < 0 ? -1 : 0, "H5Sget_simple_extent_dims");
-        snaps.push_back({name, time, static_cast<long>(step), static_cast<std::size_t>(dims[0])});
-      } else {
-        if (ex == 0) break;
-        checkErr(H5Ldelete(sg, name.c_str(), H5P_DEFAULT), "H5Ldelete /snapshots/" + name);
-      }
-    }
-    next_snapshot = snapshots;
-    for (Hid* ds : {&time_ds, &step_ds}) {
-      const std::string name = ds == &time_ds ? "time" : "step";
-      *ds = Hid(checkId(H5Dopen2(root, name.c_str(), H5P_DEFAULT), "H5Dopen2 /" + name), H5Dclose);
-      const hsize_t len = datasetLength(ds->get(), "/" + name);
-      if (len < snapshots)
-        bad(h5, "/" + name + " has " + std::to_string(len) + " entries, the checkpoint needs " +
-                    std::to_string(snapshots));
-      const hsize_t keep = snapshots;
-      checkErr(H5Dset_extent(ds->get(), &keep), "H5Dset_extent /" + name);
-    }
+    reopenSeries(series_rows);
+    reopenSnapshots(snapshots);
     writeStringAttr(root, "status", "running");
     // The continued run has not failed (yet): a failure record of the run
     // the checkpoint was taken after goes with its old status.
@@ -370,31 +332,93 @@ void RunWriter::Impl::reopen(const fs::path& outdir, const std::string& stem_, c
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     if (m.rfind("RunWriter: cannot continue", 0) == 0) throw;
-    bad(h5, m);
+    cannotContinue(h5, m);
   }
   buffer.assign(columns.size(), {});
-
-  // CSV: keep the header and the first series_rows lines, then append.
-  {
-    std::ifstream in(csv, std::ios::binary);
-    if (!in) bad(csv, "cannot open: " + errnoText(errno));
-    std::string line;
-    if (!std::getline(in, line) || line + '\n' != csvHeader()) bad(csv, "its header is not this run's columns");
-    for (std::size_t r = 0; r < series_rows; ++r)
-      if (!std::getline(in, line) || in.eof())
-        bad(csv, "it has " + std::to_string(r) + " complete rows, the checkpoint needs " + std::to_string(series_rows));
-    const auto end = static_cast<std::uintmax_t>(in.tellg());
-    in.close();
-    fs::resize_file(csv, end, ec);
-    if (ec) bad(csv, "cannot truncate: " + ec.message());
-  }
+  cutCsv(series_rows);
   errno = 0;
   csv_file.reset(std::fopen(csv.c_str(), "a"));
-  if (!csv_file) bad(csv, "cannot open for appending: " + errnoText(errno));
+  if (!csv_file) cannotContinue(csv, "cannot open for appending: " + errnoText(errno));
 
   open = true;
   flushData();
   writeXdmf();
+}
+
+/// /series cut to the checkpoint's rows.
+void RunWriter::Impl::reopenSeries(std::size_t series_rows) {
+  const hid_t root = file.get();
+  Hid g(checkId(H5Gopen2(root, "series", H5P_DEFAULT), "H5Gopen2 /series"), H5Gclose);
+  if (readStringArrayAttr(g.get(), "columns") != columns) cannotContinue(h5, "its /series columns are not this run's");
+  for (const auto& c : columns) {
+    series.emplace_back(checkId(H5Dopen2(g.get(), c.c_str(), H5P_DEFAULT), "H5Dopen2 /series/" + c), H5Dclose);
+    Hid type(checkId(H5Dget_type(series.back().get()), "H5Dget_type /series/" + c), H5Tclose);
+    integer_column.push_back(H5Tget_class(type.get()) == H5T_INTEGER);
+    const hsize_t len = datasetLength(series.back().get(), "/series/" + c);
+    if (len < series_rows)
+      cannotContinue(h5, "/series/" + c + " has " + std::to_string(len) + " rows, the checkpoint needs " +
+                  std::to_string(series_rows));
+    const hsize_t keep = series_rows;
+    checkErr(H5Dset_extent(series.back().get(), &keep), "H5Dset_extent /series/" + c);
+  }
+  rows_written = series_rows;
+
+}
+
+/// The snapshots the checkpoint knows kept, later ones deleted; /time and
+/// /step cut to them.
+void RunWriter::Impl::reopenSnapshots(std::size_t snapshots) {
+  const hid_t root = file.get();
+  snapshots_group = Hid(checkId(H5Gopen2(root, "snapshots", H5P_DEFAULT), "H5Gopen2 /snapshots"), H5Gclose);
+  const hid_t sg = snapshots_group.get();
+  for (std::size_t i = 0;; ++i) {
+    const std::string name = snapshotName(i);
+    const htri_t ex = H5Lexists(sg, name.c_str(), H5P_DEFAULT);
+    checkErr(ex < 0 ? -1 : 0, "H5Lexists /snapshots/" + name);
+    if (i < snapshots) {
+      if (ex == 0)
+        cannotContinue(h5, "it has " + std::to_string(i) + " snapshots, the checkpoint needs " + std::to_string(snapshots));
+      Hid s(checkId(H5Gopen2(sg, name.c_str(), H5P_DEFAULT), "H5Gopen2 /snapshots/" + name), H5Gclose);
+      const double time = readScalarAttr<double>(s.get(), "time", H5T_NATIVE_DOUBLE);
+      const auto step = readScalarAttr<std::int64_t>(s.get(), "step", H5T_NATIVE_INT64);
+      Hid ds(checkId(H5Dopen2(s.get(), "position", H5P_DEFAULT), "H5Dopen2 /snapshots/" + name + "/position"),
+             H5Dclose);
+      Hid sp(checkId(H5Dget_space(ds.get()), "H5Dget_space"), H5Sclose);
+      hsize_t dims[2] = {0, 0};
+      checkErr(H5Sget_simple_extent_dims(sp.get(), dims, nullptr) < 0 ? -1 : 0, "H5Sget_simple_extent_dims");
+      snaps.push_back({name, time, static_cast<long>(step), static_cast<std::size_t>(dims[0])});
+    } else {
+      if (ex == 0) break;
+      checkErr(H5Ldelete(sg, name.c_str(), H5P_DEFAULT), "H5Ldelete /snapshots/" + name);
+    }
+  }
+  next_snapshot = snapshots;
+  for (Hid* ds : {&time_ds, &step_ds}) {
+    const std::string name = ds == &time_ds ? "time" : "step";
+    *ds = Hid(checkId(H5Dopen2(root, name.c_str(), H5P_DEFAULT), "H5Dopen2 /" + name), H5Dclose);
+    const hsize_t len = datasetLength(ds->get(), "/" + name);
+    if (len < snapshots)
+      cannotContinue(h5, "/" + name + " has " + std::to_string(len) + " entries, the checkpoint needs " +
+                  std::to_string(snapshots));
+    const hsize_t keep = snapshots;
+    checkErr(H5Dset_extent(ds->get(), &keep), "H5Dset_extent /" + name);
+  }
+}
+
+/// The CSV cut to its header and the checkpoint's rows.
+void RunWriter::Impl::cutCsv(std::size_t series_rows) {
+  std::error_code ec;
+  std::ifstream in(csv, std::ios::binary);
+  if (!in) cannotContinue(csv, "cannot open: " + errnoText(errno));
+  std::string line;
+  if (!std::getline(in, line) || line + '\n' != csvHeader()) cannotContinue(csv, "its header is not this run's columns");
+  for (std::size_t r = 0; r < series_rows; ++r)
+    if (!std::getline(in, line) || in.eof())
+      cannotContinue(csv, "it has " + std::to_string(r) + " complete rows, the checkpoint needs " + std::to_string(series_rows));
+  const auto end = static_cast<std::uintmax_t>(in.tellg());
+  in.close();
+  fs::resize_file(csv, end, ec);
+  if (ec) cannotContinue(csv, "cannot truncate: " + ec.message());
 }
 
 void RunWriter::Impl::createSnapshotIndex() {
@@ -760,11 +784,7 @@ namespace mps2d {
 std::string readRunStatus(const fs::path& h5) {
   ErrorPrintingOff quiet;
   try {
-    Hid fapl(checkId(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"), H5Pclose);
-#if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || H5_VERSION_GE(1, 12, 1)
-    checkErr(H5Pset_file_locking(fapl.get(), false, true), "H5Pset_file_locking");
-#endif
-    const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, fapl.get());
+    const hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, fileAccessWithoutLocking().get());
     if (f < 0) return "";
     Hid file(f, H5Fclose);
     Hid attr(checkId(H5Aopen(file.get(), "status", H5P_DEFAULT), "H5Aopen status"), H5Aclose);
