@@ -627,6 +627,33 @@ int collect(const std::string& outdir) {
   return 0;
 }
 
+/// The scalar options' ranges (InputError naming the option and value).
+void checkLimits(const Options& o) {
+  if (!(o.l0 > 0) || !std::isfinite(o.l0)) throw InputError("<command line>: --l0 " + num(o.l0) + ": must be > 0");
+  if (!(o.duration > 0) || !std::isfinite(o.duration))
+    throw InputError("<command line>: --duration " + num(o.duration) + ": must be > 0");
+  if (!(o.max_dt > 0) || !std::isfinite(o.max_dt))
+    throw InputError("<command line>: --max-dt " + num(o.max_dt) + ": must be > 0");
+  if (!(o.timeout > 0) || !std::isfinite(o.timeout))
+    throw InputError("<command line>: --timeout " + num(o.timeout) + ": must be > 0");
+  if (!(o.capsize_deg > 0) || !(o.capsize_deg <= 180))
+    throw InputError("<command line>: --capsize-deg " + num(o.capsize_deg) + ": must be in (0, 180]");
+  if (!(o.kick_g > 0) || !std::isfinite(o.kick_g))
+    throw InputError("<command line>: --kick-g " + num(o.kick_g) + ": must be > 0");
+}
+
+/// --list: the cases, one per line. The amplitude axis is the tank's A0
+/// (eq 24), or the wave height H in a scene with a wavemaker (caseScene).
+int listCases(const Options& o, const std::string& cases) {
+  const bool waves = !readScene(o.scene, {}).wavemakers.empty();
+  for (int k : bench::parseCaseList(cases, int(o.count()))) {
+    const Case c = caseOf(o, k);
+    std::printf("%d\tbody=%s\tdensity=%g\t%s=%g\tT=%g\t%s\n", k, c.body.label().c_str(), c.density,
+                waves ? "H" : "A0", c.amplitude, c.period, c.step.label().c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -687,28 +714,8 @@ int main(int argc, char** argv) {
     if (o.density.empty() || o.amplitude.empty() || o.period.empty() || o.bodies.empty() || o.steps().empty())
       throw InputError("<command line>: an axis is empty (each of --density, --amplitude, --period, --bodies and "
                        "--courant or --dt needs a value)");
-    if (!(o.l0 > 0) || !std::isfinite(o.l0)) throw InputError("<command line>: --l0 " + num(o.l0) + ": must be > 0");
-    if (!(o.duration > 0) || !std::isfinite(o.duration))
-      throw InputError("<command line>: --duration " + num(o.duration) + ": must be > 0");
-    if (!(o.max_dt > 0) || !std::isfinite(o.max_dt))
-      throw InputError("<command line>: --max-dt " + num(o.max_dt) + ": must be > 0");
-    if (!(o.timeout > 0) || !std::isfinite(o.timeout))
-      throw InputError("<command line>: --timeout " + num(o.timeout) + ": must be > 0");
-    if (!(o.capsize_deg > 0) || !(o.capsize_deg <= 180))
-      throw InputError("<command line>: --capsize-deg " + num(o.capsize_deg) + ": must be in (0, 180]");
-    if (!(o.kick_g > 0) || !std::isfinite(o.kick_g))
-      throw InputError("<command line>: --kick-g " + num(o.kick_g) + ": must be > 0");
-    if (vm.count("list")) {
-      // The amplitude axis is the tank's A0 (eq 24), or the wave height H
-      // in a scene with a wavemaker (caseScene).
-      const bool waves = !readScene(o.scene, {}).wavemakers.empty();
-      for (int k : bench::parseCaseList(cases, int(o.count()))) {
-        const Case c = caseOf(o, k);
-        std::printf("%d\tbody=%s\tdensity=%g\t%s=%g\tT=%g\t%s\n", k, c.body.label().c_str(), c.density,
-                    waves ? "H" : "A0", c.amplitude, c.period, c.step.label().c_str());
-      }
-      return 0;
-    }
+    checkLimits(o);
+    if (vm.count("list")) return listCases(o, cases);
     if (vm.count("child")) return runChild(o, child_index);
     if (vm.count("case")) {
       supervise(o, {caseOf(o, case_index).index}, 1);
