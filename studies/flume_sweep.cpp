@@ -1124,6 +1124,35 @@ int runJobs(const Options& o, const std::vector<int>& cases, int jobs) {
   return collect(o.out);
 }
 
+/// --list: the cases, one per line.
+int listCases(const std::string& cases) {
+  for (int k : bench::parseCaseList(cases, kCases)) {
+    const Case c = caseOf(k);
+    std::printf("%d\ttide=%s\tdepth=%g\tT=%g\tTp=%g\tbody=%s\n", k, c.wave.tide, c.wave.depth, c.wave.period,
+                c.wave.prototype, c.body.c_str());
+  }
+  return 0;
+}
+
+/// --show K: the case's scene, overrides and analysis window.
+int showCase(const Options& o, int k) {
+  const Case c = caseOf(k);
+  const CaseScene cs = caseScene(o, c);
+  const Window w = checkedWindow(o, c, cs);
+  std::printf("scene %s\n", cs.d.path.c_str());
+  for (const auto& v : cs.overrides) std::printf("--set %s\n", v.c_str());
+  std::printf("window %.6g %.6g s (group velocity %.6g m/s, farthest gauge %.6g m, end wall %.6g m)\n", w.ta, w.tb,
+              w.cg, w.x_far, w.x_end);
+  return 0;
+}
+
+std::vector<std::string> splitCommas(const std::string& s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');) v.push_back(t);
+  return v;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -1182,33 +1211,12 @@ int main(int argc, char** argv) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
   try {
     checkSets(o);
-    if (vm.count("list")) {
-      for (int k : bench::parseCaseList(cases, kCases)) {
-        const Case c = caseOf(k);
-        std::printf("%d\ttide=%s\tdepth=%g\tT=%g\tTp=%g\tbody=%s\n", k, c.wave.tide, c.wave.depth, c.wave.period,
-                    c.wave.prototype, c.body.c_str());
-      }
-      return 0;
-    }
-    if (vm.count("show")) {
-      const Case c = caseOf(show_index);
-      const CaseScene cs = caseScene(o, c);
-      const Window w = checkedWindow(o, c, cs);
-      std::printf("scene %s\n", cs.d.path.c_str());
-      for (const auto& v : cs.overrides) std::printf("--set %s\n", v.c_str());
-      std::printf("window %.6g %.6g s (group velocity %.6g m/s, farthest gauge %.6g m, end wall %.6g m)\n", w.ta, w.tb,
-                  w.cg, w.x_far, w.x_end);
-      return 0;
-    }
+    if (vm.count("list")) return listCases(cases);
+    if (vm.count("show")) return showCase(o, show_index);
     if (vm.count("case")) return runCase(o, case_index);
     if (vm.count("jobs")) return runJobs(o, bench::parseCaseList(cases, kCases), jobs);
     if (vm.count("reanalyse")) return reanalyse(o, bench::parseCaseList(cases, kCases));
-    if (vm.count("convergence")) {
-      std::vector<std::string> dirs;
-      std::stringstream ss(convergence_dirs);
-      for (std::string t; std::getline(ss, t, ',');) dirs.push_back(t);
-      return convergence(dirs, o.out);
-    }
+    if (vm.count("convergence")) return convergence(splitCommas(convergence_dirs), o.out);
     return collect(collect_dir);
   } catch (const InputError& e) {
     std::cerr << "flume_sweep: bad input: " << e.what() << "\n";
