@@ -34,7 +34,7 @@ endif()
 # The stability map of the oscillating tank: studies/stability_map.cpp,
 # its classifier (stability_classify, unit-tested in tests/test_stability_classify.cpp)
 # and studies/plot_stability_map.py.
-add_executable(stability_map stability_map.cpp child_jobs.cpp)
+add_executable(stability_map stability_map.cpp stability_map_table.cpp child_jobs.cpp)
 target_link_libraries(stability_map PRIVATE mps2d::all mps2d_warnings)
 target_compile_definitions(stability_map PRIVATE MPS2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # A 4-case map at l0 = 0.04 m, 1 s each, end to end (studies/test_stability_map.sh;

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -126,6 +127,17 @@ std::vector<int> parseCaseList(const std::string& list, int count) {
     v.push_back(int(k));
   }
   return v;
+}
+
+double kvNumber(const KeyValues& kv, const std::string& key) {
+  const auto it = kv.find(key);
+  return it == kv.end() || it->second.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                              : std::strtod(it->second.c_str(), nullptr);
+}
+
+std::string kvText(const KeyValues& kv, const std::string& key) {
+  const auto it = kv.find(key);
+  return it == kv.end() ? std::string() : it->second;
 }
 
 }  // namespace mps2d::bench

@@ -42,6 +42,10 @@ std::vector<int> parseCaseList(const std::string& list, int count);
 /// The files a parent and its children pass results in: one key=value a line,
 /// a value's newlines written as spaces.
 using KeyValues = std::map<std::string, std::string>;
+/// A value of `kv` as a number (NaN when absent or empty) and as text (empty
+/// when absent).
+double kvNumber(const KeyValues& kv, const std::string& key);
+std::string kvText(const KeyValues& kv, const std::string& key);
 /// Writes `kv` to `p` (made or truncated). Throws std::runtime_error if it
 /// cannot be written.
 void writeKeyValues(const std::filesystem::path& p, const KeyValues& kv);
