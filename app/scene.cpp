@@ -26,43 +26,23 @@ namespace mps2d {
 namespace {
 
 // ---- Component option declarations: each component owns its keys. ----
-// The one-value sections ([domain] ... [output]) are tables (app/scene_keys.cpp)
-// that give each key's default, check and destination at once; the instance
-// sections below declare their keys here and are checked in parseScene.
-
-void declareMotion(po::options_description& d, const std::string& pre) {
-  addOption<std::string>(d, pre, "motion", "none", "", "prescribed motion: none or sinusoidal (eq 24)");
-  addOption<double>(d, pre, "amplitude", 0.0, "m", "A0 of eq 24");
-  addOption<double>(d, pre, "period", 1.0, "s", "T of eq 24");
-  addOption<std::string>(d, pre, "direction", "x", "", "direction of the motion: x or y");
-}
+// The one-value sections ([domain] ... [output]) and the tank, block and
+// water sections are tables (app/scene_keys.cpp) that give each key's
+// default, check and destination at once; the flume's sections and the
+// bodies declare their keys with their components and are checked in
+// parseScene.
 
 void declareTank(po::options_description& d, const std::string& pre) {
-  addOption<double>(d, pre, "x", 0.0, "m", "inner left edge");
-  addOption<double>(d, pre, "y", 0.0, "m", "inner bottom edge");
-  addRequired<double>(d, pre, "width", "m", "inner width (a whole number of l0)");
-  addRequired<double>(d, pre, "height", "m", "inner height (a whole number of l0)");
-  addOption<bool>(d, pre, "open_top", true, "", "no lid");
-  addOption<int>(d, pre, "wall_layers", 1, "", "layers of wall particles (in the pressure equation)");
-  addOption<int>(d, pre, "dummy_layers", 0, "", "layers of dummy particles behind; 0: enough to fill re_number_density");
-  declareMotion(d, pre);
+  declareKeys(d, tankKeys(), pre);
+  declareKeys(d, motionKeys(), pre);
 }
 
 void declareBlock(po::options_description& d, const std::string& pre) {
-  addRequired<double>(d, pre, "x", "m", "left edge");
-  addRequired<double>(d, pre, "y", "m", "bottom edge");
-  addRequired<double>(d, pre, "width", "m", "width (a whole number of l0)");
-  addRequired<double>(d, pre, "height", "m", "height (a whole number of l0)");
-  addOption<int>(d, pre, "wall_layers", 1, "", "outer layers that are wall particles; the rest are dummies");
-  declareMotion(d, pre);
+  declareKeys(d, blockKeys(), pre);
+  declareKeys(d, motionKeys(), pre);
 }
 
-void declareWater(po::options_description& d, const std::string& pre) {
-  addRequired<double>(d, pre, "x", "m", "left edge");
-  addRequired<double>(d, pre, "y", "m", "bottom edge");
-  addRequired<double>(d, pre, "width", "m", "width (a whole number of l0)");
-  addRequired<double>(d, pre, "height", "m", "height (a whole number of l0)");
-}
+void declareWater(po::options_description& d, const std::string& pre) { declareKeys(d, waterKeys(), pre); }
 
 struct InstanceKind {
   const char* kind;
@@ -264,46 +244,66 @@ void notifyRequired(po::variables_map& vm, const std::string& name, const std::m
   }
 }
 
-/// The keys of the instance sections [tank.*], [block.*], [water.*],
-/// [body.*] and the flume's, which are read where the scene is built.
-void checkInstanceKeys(const SceneDescription& d, const OptionSource& src) {
-  const auto& s = d.sim;
-  const auto& vm = d.vm;
-  // A tank or water block one particle across holds no fluid a number
-  // density (eq 5) or a pressure equation could describe.
-  auto atLeastTwoSpacings = [&](const std::string& pre, const char* key) {
-    const double v = getWholeSpacings(vm, src, pre, key, s.l0);
-    if (std::round(v / s.l0) < 2.0) {
-      std::ostringstream why;
-      why << "must be at least 2 particle spacings (domain.l0 = " << s.l0 << " m): one particle across is no fluid";
-      badValue(src, joinKey(pre, key), v, why.str());
-    }
-  };
-  for (const auto& t : d.tanks) {
-    const std::string pre = "tank." + t;
-    atLeastTwoSpacings(pre, "width");
-    atLeastTwoSpacings(pre, "height");
-    getInRange<int>(vm, src, pre, "wall_layers", 1, 10);
-    getInRange<int>(vm, src, pre, "dummy_layers", 0, 10);
+/// A tank or water block one particle across holds no fluid a number
+/// density (eq 5) or a pressure equation could describe.
+void atLeastTwoSpacings(const OptionSource& src, const std::string& pre, const char* key, double v, double l0) {
+  checkWholeSpacings(src, pre, key, v, l0);
+  if (std::round(v / l0) < 2.0) {
+    std::ostringstream why;
+    why << "must be at least 2 particle spacings (domain.l0 = " << l0 << " m): one particle across is no fluid";
+    badValue(src, joinKey(pre, key), v, why.str());
   }
-  for (const auto& b : d.blocks) {
-    const std::string pre = "block." + b;
-    getWholeSpacings(vm, src, pre, "width", s.l0);
-    getWholeSpacings(vm, src, pre, "height", s.l0);
-    getInRange<int>(vm, src, pre, "wall_layers", 1, 100);
+}
+
+/// A motion's keys: the table's checks, then the period, which matters
+/// only when the section moves.
+MotionSettings readMotion(const SceneDescription& d, const OptionSource& src, const std::string& pre) {
+  MotionSettings m;
+  readKeys(d.vm, src, motionKeys(), pre, m);
+  if (m.sinusoidal() && !(m.period >= 1e-6 && m.period <= 1e6))
+  {
+    std::ostringstream why;
+    why << "must lie in [" << 1e-6 << ", " << 1e6 << "]";
+    badValue(src, joinKey(pre, "period"), m.period, why.str());
   }
-  for (const auto& w : d.waters) {
-    atLeastTwoSpacings("water." + w, "width");
-    atLeastTwoSpacings("water." + w, "height");
+  return m;
+}
+
+/// The tank, block and water sections, each read by its table and its
+/// sizes checked against l0, into SceneDescription's settings; the motions
+/// after the bodies' keys (the order the first bad key is reported in).
+void readInstanceSettings(SceneDescription& d, const OptionSource& src) {
+  const double l0 = d.sim.l0;
+  for (const auto& name : d.tanks) {
+    const std::string pre = "tank." + name;
+    TankSettings t;
+    t.name = name;
+    readKeys(d.vm, src, tankKeys(), pre, t);
+    atLeastTwoSpacings(src, pre, "width", t.width, l0);
+    atLeastTwoSpacings(src, pre, "height", t.height, l0);
+    d.tank_settings.push_back(t);
   }
-  auto checkMotion = [&](const std::string& pre) {
-    const auto m = getChoice(vm, src, pre, "motion", {"none", "sinusoidal"});
-    getChoice(vm, src, pre, "direction", {"x", "y"});
-    if (m == "sinusoidal") getInRange<double>(vm, src, pre, "period", 1e-6, 1e6);
-  };
-  for (const auto& b : d.bodies) bodies::validateBodyOptions(vm, src, "body." + b, s.l0);
-  for (const auto& t : d.tanks) checkMotion("tank." + t);
-  for (const auto& b : d.blocks) checkMotion("block." + b);
+  for (const auto& name : d.blocks) {
+    const std::string pre = "block." + name;
+    BlockSettings b;
+    b.name = name;
+    readKeys(d.vm, src, blockKeys(), pre, b);
+    checkWholeSpacings(src, pre, "width", b.width, l0);
+    checkWholeSpacings(src, pre, "height", b.height, l0);
+    d.block_settings.push_back(b);
+  }
+  for (const auto& name : d.waters) {
+    const std::string pre = "water." + name;
+    WaterSettings w;
+    w.name = name;
+    readKeys(d.vm, src, waterKeys(), pre, w);
+    atLeastTwoSpacings(src, pre, "width", w.width, l0);
+    atLeastTwoSpacings(src, pre, "height", w.height, l0);
+    d.water_settings.push_back(w);
+  }
+  for (const auto& b : d.bodies) bodies::validateBodyOptions(d.vm, src, "body." + b, l0);
+  for (auto& t : d.tank_settings) t.motion = readMotion(d, src, "tank." + t.name);
+  for (auto& b : d.block_settings) b.motion = readMotion(d, src, "block." + b.name);
   flume::validate(d, src);
 }
 
@@ -402,7 +402,7 @@ SceneDescription parseScene(const std::string& text, const std::string& name, co
   // key at once (each component's range checks then see finite values).
   requireFinite(d.vm, src);
   readSettings(d, src);
-  checkInstanceKeys(d, src);
+  readInstanceSettings(d, src);
   if (d.waters.empty()) throw InputError(name + ": the scene declares no [water.NAME] section: there is no fluid");
   checkGeometry(d, src);
   rules::checkPlausibility(d, src);
@@ -476,16 +476,18 @@ std::string describeAllOptions() {
 namespace {
 
 /// Layers of solid particles around a tank's inner box (walls + dummies).
-long tankLayers(const SceneDescription& d, const std::string& pre) {
-  int dl = getOption<int>(d.vm, pre, "dummy_layers");
+long tankLayers(const SceneDescription& d, const TankSettings& t) {
+  int dl = t.dummy_layers;
   if (dl == 0) dl = static_cast<int>(std::floor(d.sim.re_n + 1e-9));  // fills the wall particles' re_n (Fig. 6)
-  return getOption<int>(d.vm, pre, "wall_layers") + dl;
+  return t.wall_layers + dl;
 }
 
 /// A length in whole spacings, as a double: before the resource check a
 /// scene may ask for more than a long holds.
+double spacings(const SceneDescription& d, double length) { return std::round(length / d.sim.l0); }
+/// Same, for a key of a section the tables do not read (a body's).
 double spacings(const SceneDescription& d, const std::string& pre, const char* key) {
-  return std::round(getOption<double>(d.vm, pre, key) / d.sim.l0);
+  return spacings(d, getOption<double>(d.vm, pre, key));
 }
 
 /// A rectangle, possibly rotated: a water block, a block, a body, one wall of a tank.
@@ -555,17 +557,16 @@ struct Tank {
   std::vector<Box> walls;
 };
 
-Tank tankGeometry(const SceneDescription& d, const std::string& t) {
-  const std::string pre = "tank." + t, sec = "[" + pre + "]";
-  const auto& vm = d.vm;
+Tank tankGeometry(const SceneDescription& d, const TankSettings& t) {
+  const std::string sec = "[tank." + t.name + "]";
   Tank k;
   k.name = sec;
-  k.x0 = getOption<double>(vm, pre, "x");
-  k.y0 = getOption<double>(vm, pre, "y");
-  k.x1 = k.x0 + spacings(d, pre, "width") * d.sim.l0;
-  k.y1 = k.y0 + spacings(d, pre, "height") * d.sim.l0;
-  k.open = getOption<bool>(vm, pre, "open_top");
-  const double th = tankLayers(d, pre) * d.sim.l0;
+  k.x0 = t.x;
+  k.y0 = t.y;
+  k.x1 = k.x0 + spacings(d, t.width) * d.sim.l0;
+  k.y1 = k.y0 + spacings(d, t.height) * d.sim.l0;
+  k.open = t.open_top;
+  const double th = tankLayers(d, t) * d.sim.l0;
   const double top = k.open ? k.y1 : k.y1 + th;
   k.walls.push_back(axisBox("the left wall of " + sec, sec, k.x0 - th, k.y0 - th, k.x0, top));
   k.walls.push_back(axisBox("the right wall of " + sec, sec, k.x1, k.y0 - th, k.x1 + th, top));
@@ -574,18 +575,15 @@ Tank tankGeometry(const SceneDescription& d, const std::string& t) {
   return k;
 }
 
-Box waterBox(const SceneDescription& d, const std::string& w) {
-  const std::string pre = "water." + w;
-  const double x0 = getOption<double>(d.vm, pre, "x"), y0 = getOption<double>(d.vm, pre, "y");
-  return axisBox("[" + pre + "]", "[" + pre + "]", x0, y0, x0 + spacings(d, pre, "width") * d.sim.l0,
-                 y0 + spacings(d, pre, "height") * d.sim.l0);
+/// A water block's or block's rectangle, its sizes whole spacings.
+Box latticeBox(const SceneDescription& d, const std::string& sec, double x0, double y0, double width, double height) {
+  return axisBox(sec, sec, x0, y0, x0 + spacings(d, width) * d.sim.l0, y0 + spacings(d, height) * d.sim.l0);
 }
-
-Box blockBox(const SceneDescription& d, const std::string& b) {
-  const std::string pre = "block." + b;
-  const double x0 = getOption<double>(d.vm, pre, "x"), y0 = getOption<double>(d.vm, pre, "y");
-  return axisBox("[" + pre + "]", "[" + pre + "]", x0, y0, x0 + spacings(d, pre, "width") * d.sim.l0,
-                 y0 + spacings(d, pre, "height") * d.sim.l0);
+Box waterBox(const SceneDescription& d, const WaterSettings& w) {
+  return latticeBox(d, "[water." + w.name + "]", w.x, w.y, w.width, w.height);
+}
+Box blockBox(const SceneDescription& d, const BlockSettings& b) {
+  return latticeBox(d, "[block." + b.name + "]", b.x, b.y, b.width, b.height);
 }
 
 Box bodyBox(const SceneDescription& d, const std::string& b) {
@@ -643,46 +641,53 @@ double machineMemoryBytes() {
   return m;
 }
 
+// Coordinates: far from the origin, lattice points l0 apart differ only in
+// the last digits of a double (at 1e16 l0, x + l0 == x). Beyond 1e9 l0 the
+// spacing is below 1e-9 of the coordinate and distances r_ij (eqs 3-6)
+// lose more than half their digits.
+constexpr double kMaxCoordinateInL0 = 1e9;
+
+/// The farthest a section's particles get from the origin: its corner
+/// max(|x|, |y|) + size, plus the amplitude `a` of its motion; the message
+/// blames the largest of those keys.
+void farCheck(const OptionSource& src, double l0, const std::string& pre, double x0, double y0, double size,
+              double amplitude) {
+  const double x = std::abs(x0), y = std::abs(y0), a = std::abs(amplitude);
+  const double mag = std::max(x, y) + size + a;
+  if (!(mag > kMaxCoordinateInL0 * l0)) return;
+  const char* key = a > std::max(x, y) ? "amplitude" : (x >= y ? "x" : "y");
+  std::ostringstream why;
+  why << "puts particles " << mag << " m from the origin, more than 1e9 particle spacings (domain.l0 = " << l0
+      << " m): the spacing is " << l0 / mag << " of the coordinate and particles l0 apart would not be told "
+      << "apart in double precision; place the scene near the origin";
+  badValue(src, joinKey(pre, key), key[0] == 'a' ? amplitude : (key[0] == 'x' ? x0 : y0), why.str());
+}
+
+/// The amplitude a moving section's particles reach beyond their place.
+double excursion(const MotionSettings& m) { return m.sinusoidal() ? m.amplitude : 0.0; }
+
+void checkCoordinates(const SceneDescription& d, const OptionSource& src) {
+  const double l0 = d.sim.l0;
+  for (const auto& t : d.tank_settings)
+    farCheck(src, l0, "tank." + t.name, t.x, t.y,
+             std::max(spacings(d, t.width), spacings(d, t.height)) * l0 + tankLayers(d, t) * l0, excursion(t.motion));
+  for (const auto& b : d.block_settings)
+    farCheck(src, l0, "block." + b.name, b.x, b.y, std::max(spacings(d, b.width), spacings(d, b.height)) * l0,
+             excursion(b.motion));
+  for (const auto& w : d.water_settings)
+    farCheck(src, l0, "water." + w.name, w.x, w.y, std::max(spacings(d, w.width), spacings(d, w.height)) * l0, 0.0);
+  for (const auto& b : d.bodies) {
+    const std::string pre = "body." + b;
+    farCheck(src, l0, pre, getOption<double>(d.vm, pre, "x"), getOption<double>(d.vm, pre, "y"),
+             bodyBox(d, b).half.norm(), 0.0);
+  }
+}
+
 void checkGeometry(const SceneDescription& d, const OptionSource& src) {
   const std::string& file = d.path;
   const double l0 = d.sim.l0;
   const auto& vm = d.vm;
-
-  // Coordinates: far from the origin, lattice points l0 apart differ only in
-  // the last digits of a double (at 1e16 l0, x + l0 == x). Beyond 1e9 l0 the
-  // spacing is below 1e-9 of the coordinate and distances r_ij (eqs 3-6)
-  // lose more than half their digits.
-  constexpr double kMaxCoordinateInL0 = 1e9;
-  // The farthest a section's particles get from the origin: its corner
-  // max(|x|, |y|) + size, plus the amplitude of its motion; the message
-  // blames the largest of those keys.
-  auto farCheck = [&](const std::string& pre, double size, bool moves) {
-    const double x = std::abs(getOption<double>(vm, pre, "x")), y = std::abs(getOption<double>(vm, pre, "y"));
-    const double a = moves && getOption<std::string>(vm, pre, "motion") == "sinusoidal"
-                         ? std::abs(getOption<double>(vm, pre, "amplitude"))
-                         : 0.0;
-    const double mag = std::max(x, y) + size + a;
-    if (!(mag > kMaxCoordinateInL0 * l0)) return;
-    const char* key = a > std::max(x, y) ? "amplitude" : (x >= y ? "x" : "y");
-    std::ostringstream why;
-    why << "puts particles " << mag << " m from the origin, more than 1e9 particle spacings (domain.l0 = " << l0
-        << " m): the spacing is " << l0 / mag << " of the coordinate and particles l0 apart would not be told "
-        << "apart in double precision; place the scene near the origin";
-    badValue(src, joinKey(pre, key), getOption<double>(vm, pre, key), why.str());
-  };
-  for (const auto& t : d.tanks) {
-    const std::string pre = "tank." + t;
-    farCheck(pre, std::max(spacings(d, pre, "width"), spacings(d, pre, "height")) * l0 + tankLayers(d, pre) * l0, true);
-  }
-  for (const auto& b : d.blocks) {
-    const std::string pre = "block." + b;
-    farCheck(pre, std::max(spacings(d, pre, "width"), spacings(d, pre, "height")) * l0, true);
-  }
-  for (const auto& w : d.waters) {
-    const std::string pre = "water." + w;
-    farCheck(pre, std::max(spacings(d, pre, "width"), spacings(d, pre, "height")) * l0, false);
-  }
-  for (const auto& b : d.bodies) farCheck("body." + b, bodyBox(d, b).half.norm(), false);
+  checkCoordinates(d, src);
 
   // Resources, from the section sizes alone: refuse at once what could not
   // be built, rather than building for minutes or running out of memory.
@@ -712,10 +717,10 @@ void checkGeometry(const SceneDescription& d, const OptionSource& src) {
   // (particles of the two sides are then l0 apart).
   const double tol = 1e-6 * l0;
   std::vector<Tank> tanks;
-  for (const auto& t : d.tanks) tanks.push_back(tankGeometry(d, t));
+  for (const auto& t : d.tank_settings) tanks.push_back(tankGeometry(d, t));
   std::vector<Box> solids;
   for (const auto& t : tanks) solids.insert(solids.end(), t.walls.begin(), t.walls.end());
-  for (const auto& b : d.blocks) solids.push_back(blockBox(d, b));
+  for (const auto& b : d.block_settings) solids.push_back(blockBox(d, b));
   for (const auto& b : d.bodies) solids.push_back(bodyBox(d, b));
 
   auto mustBeInATank = [&](const Box& b) {
@@ -734,7 +739,7 @@ void checkGeometry(const SceneDescription& d, const OptionSource& src) {
     throw InputError(s.str());
   };
   std::vector<Box> waters;
-  for (const auto& w : d.waters) waters.push_back(waterBox(d, w));
+  for (const auto& w : d.water_settings) waters.push_back(waterBox(d, w));
   for (const auto& w : waters) mustBeInATank(w);
   for (const auto& b : d.bodies) mustBeInATank(bodyBox(d, b));
 
@@ -763,19 +768,16 @@ ParticleEstimate estimateParticles(const SceneDescription& d) {
     e.parts.emplace_back(what, n);
     e.total += n;
   };
-  for (const auto& t : d.tanks) {
-    const std::string pre = "tank." + t;
-    const double nx = spacings(d, pre, "width"), ny = spacings(d, pre, "height");
-    const double L = double(tankLayers(d, pre));
-    const double outer_y = getOption<bool>(d.vm, pre, "open_top") ? ny + L : ny + 2 * L;
-    add(pre, (nx + 2 * L) * outer_y - nx * ny);
+  for (const auto& t : d.tank_settings) {
+    const double nx = spacings(d, t.width), ny = spacings(d, t.height);
+    const double L = double(tankLayers(d, t));
+    const double outer_y = t.open_top ? ny + L : ny + 2 * L;
+    add("tank." + t.name, (nx + 2 * L) * outer_y - nx * ny);
   }
-  for (const auto& b : d.blocks)
-    add("block." + b, spacings(d, "block." + b, "width") * spacings(d, "block." + b, "height"));
+  for (const auto& b : d.block_settings) add("block." + b.name, spacings(d, b.width) * spacings(d, b.height));
   for (const auto& b : d.bodies)
     add("body." + b, spacings(d, "body." + b, "width") * spacings(d, "body." + b, "height"));
-  for (const auto& w : d.waters)
-    add("water." + w, spacings(d, "water." + w, "width") * spacings(d, "water." + w, "height"));
+  for (const auto& w : d.water_settings) add("water." + w.name, spacings(d, w.width) * spacings(d, w.height));
   e.bytes = e.total * kBytesPerParticle;
   return e;
 }
@@ -797,14 +799,14 @@ struct SolidBuilder {
   int group = 0;
   std::vector<std::string> group_names = {};  ///< [g] names group g
 
-  void addDriverIfMoving(const std::string& pre, const std::vector<std::size_t>& idx) {
-    const auto& vm = d.vm;
-    if (getOption<std::string>(vm, pre, "motion") != "sinusoidal") return;
+  double rho = 0.0;  ///< fluid.density, which the solid particles carry
+
+  void addDriverIfMoving(const std::string& pre, const MotionSettings& m, const std::vector<std::size_t>& idx) {
+    if (!m.sinusoidal()) return;
     std::vector<Vec2> ref;
     for (auto i : idx) ref.push_back(p.pos[i]);
-    const Vec2 e = getOption<std::string>(vm, pre, "direction") == "x" ? Vec2(1, 0) : Vec2(0, 1);
-    drivers.push_back(std::make_unique<SinusoidalMotion>(pre, idx, ref, getOption<double>(vm, pre, "amplitude"),
-                                                         getOption<double>(vm, pre, "period"), e));
+    const Vec2 e = m.direction == "x" ? Vec2(1, 0) : Vec2(0, 1);
+    drivers.push_back(std::make_unique<SinusoidalMotion>(pre, idx, ref, m.amplitude, m.period, e));
   }
 
   // Each dummy stands behind the nearest wall particle of its group; it is
@@ -864,21 +866,20 @@ struct SolidBuilder {
   void add(const Vec2& x, int layer, int wall_layers, std::vector<std::size_t>& idx) {
     const bool wall = layer < wall_layers;
     idx.push_back(p.add(wall ? Kind::Wall : Kind::Dummy, wall ? Role::Boundary : Role::Dummy, x, Vec2::Zero(),
-                        getOption<double>(d.vm, "fluid", "density"), group));
+                        rho, group));
   }
 
   // Walls around the inner box at x0 - (k+1/2) l0 etc.; layer = Chebyshev
   // distance (in particles) from the inner box, minus one.
-  void tank(const std::string& t) {
-    const std::string pre = "tank." + t;
-    const auto& vm = d.vm;
+  void tank(const TankSettings& t) {
+    const std::string pre = "tank." + t.name;
     const double l0 = d.sim.l0;
-    const double x0 = getOption<double>(vm, pre, "x"), y0 = getOption<double>(vm, pre, "y");
-    const long nx = std::lround(getOption<double>(vm, pre, "width") / l0);
-    const long ny = std::lround(getOption<double>(vm, pre, "height") / l0);
-    const int wl = getOption<int>(vm, pre, "wall_layers");
-    const long L = tankLayers(d, pre);
-    const bool open = getOption<bool>(vm, pre, "open_top");
+    const double x0 = t.x, y0 = t.y;
+    const long nx = std::lround(t.width / l0);
+    const long ny = std::lround(t.height / l0);
+    const int wl = t.wall_layers;
+    const long L = tankLayers(d, t);
+    const bool open = t.open_top;
     std::vector<std::size_t> idx;
     for (long j = -L; j < (open ? ny : ny + L); ++j, checkStop(stop))
       for (long i = -L; i < nx + L; ++i) {
@@ -889,19 +890,18 @@ struct SolidBuilder {
         add(Vec2(x0 + (i + 0.5) * l0, y0 + (j + 0.5) * l0), static_cast<int>(layer), wl, idx);
       }
     linkDummies(idx);
-    addDriverIfMoving(pre, idx);
+    addDriverIfMoving(pre, t.motion, idx);
     group_names.push_back(pre);
     ++group;
   }
 
-  void block(const std::string& b) {
-    const std::string pre = "block." + b;
-    const auto& vm = d.vm;
+  void block(const BlockSettings& b) {
+    const std::string pre = "block." + b.name;
     const double l0 = d.sim.l0;
-    const double x0 = getOption<double>(vm, pre, "x"), y0 = getOption<double>(vm, pre, "y");
-    const long nx = std::lround(getOption<double>(vm, pre, "width") / l0);
-    const long ny = std::lround(getOption<double>(vm, pre, "height") / l0);
-    const int wl = getOption<int>(vm, pre, "wall_layers");
+    const double x0 = b.x, y0 = b.y;
+    const long nx = std::lround(b.width / l0);
+    const long ny = std::lround(b.height / l0);
+    const int wl = b.wall_layers;
     std::vector<std::size_t> idx;
     for (long j = 0; j < ny; ++j, checkStop(stop))
       for (long i = 0; i < nx; ++i) {
@@ -909,7 +909,7 @@ struct SolidBuilder {
         add(Vec2(x0 + (i + 0.5) * l0, y0 + (j + 0.5) * l0), static_cast<int>(layer), wl, idx);
       }
     linkDummies(idx);
-    addDriverIfMoving(pre, idx);
+    addDriverIfMoving(pre, b.motion, idx);
     group_names.push_back(pre);
     ++group;
   }
@@ -920,20 +920,19 @@ struct SolidBuilder {
 /// are not where the contact would look for them).
 std::vector<bodies::ContactSolid> contactSolids(const SceneDescription& d) {
   std::vector<bodies::ContactSolid> out;
-  auto still = [&](const std::string& pre) { return getOption<std::string>(d.vm, pre, "motion") == "none"; };
-  for (const auto& t : d.tanks) {
-    if (!still("tank." + t)) continue;
+  for (const auto& t : d.tank_settings) {
+    if (t.motion.motion != "none") continue;
     const Tank k = tankGeometry(d, t);
     bodies::ContactSolid c;
     c.side = bodies::ContactSolid::Side::Inside;
     c.lo = Vec2(k.x0, k.y0);
     c.hi = Vec2(k.x1, k.y1);
-    c.thickness = double(tankLayers(d, "tank." + t)) * d.sim.l0;
+    c.thickness = double(tankLayers(d, t)) * d.sim.l0;
     c.open_top = k.open;
     out.push_back(c);
   }
-  for (const auto& b : d.blocks) {
-    if (!still("block." + b)) continue;
+  for (const auto& b : d.block_settings) {
+    if (b.motion.motion != "none") continue;
     const Box x = blockBox(d, b);
     bodies::ContactSolid c;
     c.side = bodies::ContactSolid::Side::Outside;
@@ -951,8 +950,9 @@ BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) 
   Particles p;
   std::vector<std::unique_ptr<KinematicDriver>> drivers;
   SolidBuilder sb{p, drivers, d, stop};
-  for (const auto& t : d.tanks) sb.tank(t);
-  for (const auto& b : d.blocks) sb.block(b);
+  sb.rho = getOption<double>(d.vm, "fluid", "density");
+  for (const auto& t : d.tank_settings) sb.tank(t);
+  for (const auto& b : d.block_settings) sb.block(b);
   flume::addWavemakers(d, p, sb.group, drivers);  // one group each, in order
   for (const auto& w : d.wavemakers) sb.group_names.push_back("wavemaker." + w);
   const OptionSource src{d.path};
@@ -997,11 +997,10 @@ BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) 
     grid.build(solid, std::max({clear, l0, std::sqrt(area / (16.0 * double(solid.size())))}));
   }
   std::vector<Vec2> water;
-  for (const auto& w : d.waters) {
-    const std::string pre = "water." + w;
-    const double x0 = getOption<double>(d.vm, pre, "x"), y0 = getOption<double>(d.vm, pre, "y");
-    const long nx = std::lround(getOption<double>(d.vm, pre, "width") / l0);
-    const long ny = std::lround(getOption<double>(d.vm, pre, "height") / l0);
+  for (const auto& w : d.water_settings) {
+    const double x0 = w.x, y0 = w.y;
+    const long nx = std::lround(w.width / l0);
+    const long ny = std::lround(w.height / l0);
     CellGrid wg;
     std::vector<Vec2> before = water;
     if (!before.empty()) wg.build(before, std::max(clear, l0));
@@ -1022,8 +1021,8 @@ BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) 
     hi = hi.cwiseMax(x);
   }
   double amp = 0.0;
-  for (const auto& t : d.tanks) amp = std::max(amp, std::abs(getOption<double>(d.vm, "tank." + t, "amplitude")));
-  for (const auto& b : d.blocks) amp = std::max(amp, std::abs(getOption<double>(d.vm, "block." + b, "amplitude")));
+  for (const auto& t : d.tank_settings) amp = std::max(amp, std::abs(t.motion.amplitude));
+  for (const auto& b : d.block_settings) amp = std::max(amp, std::abs(b.motion.amplitude));
   amp = std::max(amp, flume::maxWavemakerExcursion(d));
   const double margin = getOption<double>(d.vm, "domain", "escape_margin") + amp;
   s.domain_lo = lo - Vec2(margin, margin);

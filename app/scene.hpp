@@ -29,6 +29,39 @@ struct OutputSettings {
   int compression = 1;                      ///< HDF5 deflate level 0..9 (0: off)
 };
 
+/// The prescribed motion of a tank or block (eq 24), its keys' defaults.
+struct MotionSettings {
+  std::string motion = "none";  ///< none or sinusoidal
+  double amplitude = 0.0;       ///< A0 [m]
+  double period = 1.0;          ///< T [s]
+  std::string direction = "x";  ///< x or y
+  bool sinusoidal() const { return motion == "sinusoidal"; }
+};
+
+/// One [tank.NAME] section: the inner box, its walls and its motion.
+struct TankSettings {
+  std::string name;  ///< NAME
+  double x = 0.0, y = 0.0, width = 0.0, height = 0.0;  ///< inner box [m]
+  bool open_top = true;
+  int wall_layers = 1;
+  int dummy_layers = 0;  ///< 0: enough to fill re_number_density
+  MotionSettings motion;
+};
+
+/// One [block.NAME] section: a solid rectangle and its motion.
+struct BlockSettings {
+  std::string name;
+  double x = 0.0, y = 0.0, width = 0.0, height = 0.0;  ///< [m]
+  int wall_layers = 1;
+  MotionSettings motion;
+};
+
+/// One [water.NAME] section: a rectangle filled with fluid particles.
+struct WaterSettings {
+  std::string name;
+  double x = 0.0, y = 0.0, width = 0.0, height = 0.0;  ///< [m]
+};
+
 /// A parsed, validated scene, before any particle is made.
 struct SceneDescription {
   std::string path;
@@ -38,6 +71,10 @@ struct SceneDescription {
   double end_time = 0.0;
   OutputSettings output;
   std::vector<std::string> tanks, blocks, waters, bodies;  ///< instance names in file order
+  /// The tank, block and water sections' values, in the order of the names above.
+  std::vector<TankSettings> tank_settings;
+  std::vector<BlockSettings> block_settings;
+  std::vector<WaterSettings> water_settings;
   std::vector<std::string> wavemakers, absorbers, gauges, probes;  ///< the flume's (app/flume_scene.hpp)
   /// Plausibility warnings (app/scene_rules.hpp), each a line without the
   /// "mps2d: warning: " the program prints before it.

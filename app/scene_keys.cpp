@@ -288,7 +288,94 @@ KeySection<D> outputKeys() {
           }};
 }
 
+// ---- Instance sections ----
+
+template <class S>
+using RealOf = NumberKey<S, double>;
+template <class S>
+using IntOf = NumberKey<S, int>;
+
+KeySection<MotionSettings> makeMotionKeys() {
+  using M = MotionSettings;
+  const M def{};
+  return {"motion",
+          {
+              ChoiceKey<M>{"motion", "prescribed motion: none or sinusoidal (eq 24)", def.motion,
+                           {"none", "sinusoidal"}, [](M& m, const std::string& v) { m.motion = v; }},
+              RealOf<M>{"amplitude", "m", "A0 of eq 24", def.amplitude, kAnyValue,
+                        [](M& m, double v) { m.amplitude = v; }},
+              RealOf<M>{"period", "s", "T of eq 24", def.period, kAnyValue, [](M& m, double v) { m.period = v; }},
+              ChoiceKey<M>{"direction", "direction of the motion: x or y", def.direction, {"x", "y"},
+                           [](M& m, const std::string& v) { m.direction = v; }},
+          }};
+}
+
+KeySection<TankSettings> makeTankKeys() {
+  using T = TankSettings;
+  const T def{};
+  return {"tank",
+          {
+              RealOf<T>{"x", "m", "inner left edge", def.x, kAnyValue, [](T& t, double v) { t.x = v; }},
+              RealOf<T>{"y", "m", "inner bottom edge", def.y, kAnyValue, [](T& t, double v) { t.y = v; }},
+              RealOf<T>{"width", "m", "inner width (a whole number of l0)", kRequired, kAnyValue,
+                        [](T& t, double v) { t.width = v; }},
+              RealOf<T>{"height", "m", "inner height (a whole number of l0)", kRequired, kAnyValue,
+                        [](T& t, double v) { t.height = v; }},
+              FlagKey<T>{"open_top", "no lid", def.open_top, [](T& t, bool v) { t.open_top = v; }},
+              IntOf<T>{"wall_layers", "", "layers of wall particles (in the pressure equation)", def.wall_layers,
+                       keyRange(1, 10), [](T& t, int v) { t.wall_layers = v; }},
+              IntOf<T>{"dummy_layers", "", "layers of dummy particles behind; 0: enough to fill re_number_density",
+                       def.dummy_layers, keyRange(0, 10), [](T& t, int v) { t.dummy_layers = v; }},
+          }};
+}
+
+KeySection<BlockSettings> makeBlockKeys() {
+  using B = BlockSettings;
+  const B def{};
+  return {"block",
+          {
+              RealOf<B>{"x", "m", "left edge", kRequired, kAnyValue, [](B& b, double v) { b.x = v; }},
+              RealOf<B>{"y", "m", "bottom edge", kRequired, kAnyValue, [](B& b, double v) { b.y = v; }},
+              RealOf<B>{"width", "m", "width (a whole number of l0)", kRequired, kAnyValue,
+                        [](B& b, double v) { b.width = v; }},
+              RealOf<B>{"height", "m", "height (a whole number of l0)", kRequired, kAnyValue,
+                        [](B& b, double v) { b.height = v; }},
+              IntOf<B>{"wall_layers", "", "outer layers that are wall particles; the rest are dummies",
+                       def.wall_layers, keyRange(1, 100), [](B& b, int v) { b.wall_layers = v; }},
+          }};
+}
+
+KeySection<WaterSettings> makeWaterKeys() {
+  using W = WaterSettings;
+  return {"water",
+          {
+              RealOf<W>{"x", "m", "left edge", kRequired, kAnyValue, [](W& w, double v) { w.x = v; }},
+              RealOf<W>{"y", "m", "bottom edge", kRequired, kAnyValue, [](W& w, double v) { w.y = v; }},
+              RealOf<W>{"width", "m", "width (a whole number of l0)", kRequired, kAnyValue,
+                        [](W& w, double v) { w.width = v; }},
+              RealOf<W>{"height", "m", "height (a whole number of l0)", kRequired, kAnyValue,
+                        [](W& w, double v) { w.height = v; }},
+          }};
+}
+
 }  // namespace
+
+const KeySection<MotionSettings>& motionKeys() {
+  static const KeySection<MotionSettings> s = makeMotionKeys();
+  return s;
+}
+const KeySection<TankSettings>& tankKeys() {
+  static const KeySection<TankSettings> s = makeTankKeys();
+  return s;
+}
+const KeySection<BlockSettings>& blockKeys() {
+  static const KeySection<BlockSettings> s = makeBlockKeys();
+  return s;
+}
+const KeySection<WaterSettings>& waterKeys() {
+  static const KeySection<WaterSettings> s = makeWaterKeys();
+  return s;
+}
 
 const std::vector<KeySection<SceneDescription>>& settingsSections() {
   static const std::vector<KeySection<SceneDescription>> sections = {domainKeys(), fluidKeys(), solverKeys(),

@@ -7,8 +7,10 @@
 // idea of SPlisHSPlasH (Bender et al.): a key added in one place cannot be
 // declared with one default and read with another range somewhere else.
 //
-// `Dest` is what the values fill (app/scene_keys.cpp: SceneDescription). A
-// table is plain data; the functions below only walk it.
+// `Dest` is what the values fill (app/scene_keys.cpp: SceneDescription for
+// the one-value sections, TankSettings, BlockSettings, WaterSettings and
+// MotionSettings for one instance section each). A table is plain data; the
+// functions below only walk it.
 #include <optional>
 #include <string>
 #include <utility>
@@ -130,18 +132,30 @@ void read(const po::variables_map& vm, const OptionSource& src, const std::strin
 
 }  // namespace key_table_detail
 
-/// Declares every key of `s` under its section, in table order.
+/// Declares every key of `s` under the section `sec`, in table order. An
+/// instance section's table is declared once per instance ("tank.main") and
+/// once as "tank.NAME" for `mps2d options`.
+template <class Dest>
+void declareKeys(po::options_description& d, const KeySection<Dest>& s, const std::string& sec) {
+  for (const auto& e : s.keys) std::visit([&](const auto& k) { key_table_detail::declare(d, sec, k); }, e);
+}
+/// Declares every key of `s` under its own section name, in table order.
 template <class Dest>
 void declareKeys(po::options_description& d, const KeySection<Dest>& s) {
-  for (const auto& e : s.keys) std::visit([&](const auto& k) { key_table_detail::declare(d, s.name, k); }, e);
+  declareKeys(d, s, s.name);
 }
 
-/// Checks every key of `s` in table order (the first bad one throws
-/// InputError) and hands each value to its entry's `set`.
+/// Checks every key of `s` under the section `sec` in table order (the
+/// first bad one throws InputError) and hands each value to its entry's `set`.
+template <class Dest>
+void readKeys(const po::variables_map& vm, const OptionSource& src, const KeySection<Dest>& s,
+              const std::string& sec, Dest& dest) {
+  for (const auto& e : s.keys) std::visit([&](const auto& k) { key_table_detail::read(vm, src, sec, k, dest); }, e);
+}
+/// Same, under the table's own section name.
 template <class Dest>
 void readKeys(const po::variables_map& vm, const OptionSource& src, const KeySection<Dest>& s, Dest& dest) {
-  for (const auto& e : s.keys)
-    std::visit([&](const auto& k) { key_table_detail::read(vm, src, s.name, k, dest); }, e);
+  readKeys(vm, src, s, s.name, dest);
 }
 
 }  // namespace mps2d

@@ -25,7 +25,11 @@ std::string getChoice(const po::variables_map& vm, const OptionSource& src, cons
 
 double getWholeSpacings(const po::variables_map& vm, const OptionSource& src, const std::string& prefix,
                         const std::string& key, double l0) {
-  const double v = getOption<double>(vm, prefix, key);
+  return checkWholeSpacings(src, prefix, key, getOption<double>(vm, prefix, key), l0);
+}
+
+double checkWholeSpacings(const OptionSource& src, const std::string& prefix, const std::string& key, double v,
+                          double l0) {
   if (!std::isfinite(v) || !(v > 0.0)) badValue(src, joinKey(prefix, key), v, "must be a positive length");
   const double k = v / l0;
   // Below one spacing no lattice point fits (k would round to 0 particles).

@@ -99,6 +99,9 @@ T getInRange(const po::variables_map& vm, const OptionSource& src, const std::st
 /// spacing l0 and a whole number of them (geometry is laid on the l0 lattice).
 double getWholeSpacings(const po::variables_map& vm, const OptionSource& src, const std::string& prefix,
                         const std::string& key, double l0);
+/// Same check on a value already read (`v`, the value of prefix.key).
+double checkWholeSpacings(const OptionSource& src, const std::string& prefix, const std::string& key, double v,
+                          double l0);
 
 /// How to change a scene's resolution: the sizes `sizes` (the values of the
 /// keys that must be whole numbers of l0) are all whole numbers of their
