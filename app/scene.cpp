@@ -943,33 +943,10 @@ std::vector<bodies::ContactSolid> contactSolids(const SceneDescription& d) {
   return out;
 }
 
-}  // namespace
-
-BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) {
-  checkStop(stop);
-  Particles p;
-  std::vector<std::unique_ptr<KinematicDriver>> drivers;
-  SolidBuilder sb{p, drivers, d, stop};
-  sb.rho = getOption<double>(d.vm, "fluid", "density");
-  for (const auto& t : d.tank_settings) sb.tank(t);
-  for (const auto& b : d.block_settings) sb.block(b);
-  flume::addWavemakers(d, p, sb.group, drivers);  // one group each, in order
-  for (const auto& w : d.wavemakers) sb.group_names.push_back("wavemaker." + w);
-  const OptionSource src{d.path};
-  std::vector<std::unique_ptr<FloatingBody>> made_bodies;
-  const auto contact = contactSolids(d);
-  for (const auto& b : d.bodies) {
-    checkStop(stop);
-    bodies::BodyBuildContext ctx{p, d.vm, src, d.sim.l0, d.sim.re_n, getOption<double>(d.vm, "fluid", "density"),
-                                 sb.group++, contact, d.sim.time.dt};
-    made_bodies.push_back(bodies::buildBody(b, "body." + b, ctx));
-    sb.group_names.push_back("body." + b);
-  }
-  if (sb.group_names.size() != static_cast<std::size_t>(sb.group))
-    throw std::logic_error("buildScene: " + std::to_string(sb.group) + " particle groups but " +
-                           std::to_string(sb.group_names.size()) + " group names");
-
-  // Water lattice, skipping points that overlap a solid or another block.
+/// The water blocks' lattices, in file order, as fluid particles after the
+/// solids in `p`: points nearer than domain.clearance to a solid particle or
+/// to an earlier block's water are not made.
+void fillWater(const SceneDescription& d, Particles& p, const std::atomic<bool>* stop) {
   const double l0 = d.sim.l0;
   const double clear = getOption<double>(d.vm, "domain", "clearance") * l0;
   const double rho = getOption<double>(d.vm, "fluid", "density");
@@ -1013,6 +990,35 @@ BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) 
   }
   if (water.empty()) throw InputError(d.path + ": the water blocks are entirely covered by solids: there is no fluid");
   for (const auto& x : water) p.add(Kind::Fluid, Role::Fluid, x, Vec2::Zero(), rho, -1);
+}
+
+}  // namespace
+
+BuiltScene buildScene(const SceneDescription& d, const std::atomic<bool>* stop) {
+  checkStop(stop);
+  Particles p;
+  std::vector<std::unique_ptr<KinematicDriver>> drivers;
+  SolidBuilder sb{p, drivers, d, stop};
+  sb.rho = getOption<double>(d.vm, "fluid", "density");
+  for (const auto& t : d.tank_settings) sb.tank(t);
+  for (const auto& b : d.block_settings) sb.block(b);
+  flume::addWavemakers(d, p, sb.group, drivers);  // one group each, in order
+  for (const auto& w : d.wavemakers) sb.group_names.push_back("wavemaker." + w);
+  const OptionSource src{d.path};
+  std::vector<std::unique_ptr<FloatingBody>> made_bodies;
+  const auto contact = contactSolids(d);
+  for (const auto& b : d.bodies) {
+    checkStop(stop);
+    bodies::BodyBuildContext ctx{p, d.vm, src, d.sim.l0, d.sim.re_n, getOption<double>(d.vm, "fluid", "density"),
+                                 sb.group++, contact, d.sim.time.dt};
+    made_bodies.push_back(bodies::buildBody(b, "body." + b, ctx));
+    sb.group_names.push_back("body." + b);
+  }
+  if (sb.group_names.size() != static_cast<std::size_t>(sb.group))
+    throw std::logic_error("buildScene: " + std::to_string(sb.group) + " particle groups but " +
+                           std::to_string(sb.group_names.size()) + " group names");
+
+  fillWater(d, p, stop);
 
   SimulationSettings s = d.sim;
   Vec2 lo = p.pos[0], hi = p.pos[0];

@@ -1,8 +1,10 @@
 #pragma once
 // A scene: an INI file read with Boost.Program_options. Each component
 // declares its own options under its own section: the one-value sections
-// ([domain] ... [output]) as tables in scene_keys.cpp, the rest with the
-// declare* functions of scene.cpp and their components; multi-instance
+// ([domain] ... [output]) and the tank, block and water sections as tables
+// in scene_keys.cpp (read into SceneDescription: sim, output,
+// tank_settings, ...), the flume's and the bodies' with their components'
+// declare* functions (read from the variables map); multi-instance
 // components are sections named KIND.NAME ([tank.main], [water.column],
 // ...). A scene builds only what it declares.
 #include <atomic>

@@ -65,7 +65,8 @@ struct Scene {
 
   double get(const std::string& pre, const char* key) const { return getOption<double>(d.vm, pre, key); }
   /// A length as the lattice lays it: whole spacings.
-  double size(const std::string& pre, const char* key) const { return std::round(get(pre, key) / l0) * l0; }
+  double size(const std::string& pre, const char* key) const { return size(get(pre, key)); }
+  double size(double length) const { return std::round(length / l0) * l0; }
   const TankBox* tankAt(const Vec2& p) const {
     for (const auto& t : tanks)
       if (t.contains(p, tol)) return &t;
@@ -78,9 +79,10 @@ struct Scene {
   }
 };
 
-Rect rectOf(const Scene& s, const std::string& pre) {
-  const double x = s.get(pre, "x"), y = s.get(pre, "y");
-  return Rect{"[" + pre + "]", x, y, x + s.size(pre, "width"), y + s.size(pre, "height")};
+/// A tank's, block's or water block's rectangle from its settings.
+template <class Section>
+Rect rectOf(const Scene& s, const std::string& kind, const Section& k) {
+  return Rect{"[" + kind + "." + k.name + "]", k.x, k.y, k.x + s.size(k.width), k.y + s.size(k.height)};
 }
 
 Scene sceneOf(const SceneDescription& d, const OptionSource& src) {
@@ -89,18 +91,17 @@ Scene sceneOf(const SceneDescription& d, const OptionSource& src) {
   s.tol = 1e-6 * s.l0;
   s.g = std::abs(d.sim.gravity.y());
   s.rho = getOption<double>(d.vm, "fluid", "density");
-  for (const auto& t : d.tanks) {
-    const std::string pre = "tank." + t;
+  for (const auto& t : d.tank_settings) {
     TankBox k;
-    static_cast<Rect&>(k) = rectOf(s, pre);
-    int dl = getOption<int>(d.vm, pre, "dummy_layers");
+    static_cast<Rect&>(k) = rectOf(s, "tank", t);
+    int dl = t.dummy_layers;
     if (dl == 0) dl = static_cast<int>(std::floor(d.sim.re_n + 1e-9));  // as the scene builds it
-    k.thickness = (getOption<int>(d.vm, pre, "wall_layers") + dl) * s.l0;
-    k.open = getOption<bool>(d.vm, pre, "open_top");
+    k.thickness = (t.wall_layers + dl) * s.l0;
+    k.open = t.open_top;
     s.tanks.push_back(k);
   }
-  for (const auto& w : d.waters) s.waters.push_back(rectOf(s, "water." + w));
-  for (const auto& b : d.blocks) s.blocks.push_back(rectOf(s, "block." + b));
+  for (const auto& w : d.water_settings) s.waters.push_back(rectOf(s, "water", w));
+  for (const auto& b : d.block_settings) s.blocks.push_back(rectOf(s, "block", b));
   for (const auto& b : d.bodies) {
     const std::string pre = "body." + b;
     s.bodies.push_back(BodyBox{"[" + pre + "]", Vec2(s.get(pre, "x"), s.get(pre, "y")),
