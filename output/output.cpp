@@ -179,6 +179,7 @@ struct RunWriter::Impl {
   void createSeries(const RunMetadata& meta);
   void reopenSeries(std::size_t series_rows);
   void reopenSnapshots(std::size_t snapshots);
+  void setAsideDamagedSnapshots(std::size_t snapshots);
   void cutCsv(std::size_t series_rows);
   void createBodies(const RunMetadata& meta);
   void createSnapshotIndex();
@@ -389,7 +390,14 @@ void RunWriter::Impl::reopenSnapshots(std::size_t snapshots) {
       snaps.push_back({name, time, static_cast<long>(step), static_cast<std::size_t>(dims[0])});
     } else {
       if (ex == 0) break;
-      checkErr(H5Ldelete(sg, name.c_str(), H5P_DEFAULT), "H5Ldelete /snapshots/" + name);
+      const herr_t removed = [&] {
+        ErrorPrintingOff quiet;  // a damaged group is handled below, not reported
+        return H5Ldelete(sg, name.c_str(), H5P_DEFAULT);
+      }();
+      if (removed < 0) {
+        setAsideDamagedSnapshots(snapshots);
+        break;
+      }
     }
   }
   next_snapshot = snapshots;
@@ -403,6 +411,40 @@ void RunWriter::Impl::reopenSnapshots(std::size_t snapshots) {
     const hsize_t keep = snapshots;
     checkErr(H5Dset_extent(ds->get(), &keep), "H5Dset_extent /" + name);
   }
+}
+
+/// A run killed by SIGKILL can leave /snapshots damaged where HDF5 had
+/// written part of its metadata after the last flush, so that a later
+/// snapshot's link cannot be removed. The snapshots the checkpoint keeps (all
+/// readable: they were read above) are linked into a new /snapshots, and the
+/// damaged group is moved aside to /recovery/snapshots_before_resume_N,
+/// never read again (its space is not reused).
+void RunWriter::Impl::setAsideDamagedSnapshots(std::size_t snapshots) {
+  const hid_t root = file.get();
+  Hid kept(checkId(H5Gcreate2(root, "snapshots_kept", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   "H5Gcreate2 /snapshots_kept"),
+           H5Gclose);
+  for (std::size_t i = 0; i < snapshots; ++i) {
+    const std::string name = snapshotName(i);
+    checkErr(H5Lcreate_hard(snapshots_group.get(), name.c_str(), kept.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+             "H5Lcreate_hard /snapshots_kept/" + name);
+  }
+  snapshots_group = Hid();
+  const htri_t has = H5Lexists(root, "recovery", H5P_DEFAULT);
+  checkErr(has < 0 ? -1 : 0, "H5Lexists /recovery");
+  if (has == 0)
+    Hid(checkId(H5Gcreate2(root, "recovery", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2 /recovery"), H5Gclose);
+  std::string aside;
+  for (int n = 0;; ++n) {
+    aside = "recovery/snapshots_before_resume_" + std::to_string(n);
+    const htri_t e = H5Lexists(root, aside.c_str(), H5P_DEFAULT);
+    checkErr(e < 0 ? -1 : 0, "H5Lexists /" + aside);
+    if (e == 0) break;
+  }
+  checkErr(H5Lmove(root, "snapshots", root, aside.c_str(), H5P_DEFAULT, H5P_DEFAULT), "H5Lmove /snapshots");
+  kept = Hid();
+  checkErr(H5Lmove(root, "snapshots_kept", root, "snapshots", H5P_DEFAULT, H5P_DEFAULT), "H5Lmove /snapshots_kept");
+  snapshots_group = Hid(checkId(H5Gopen2(root, "snapshots", H5P_DEFAULT), "H5Gopen2 /snapshots"), H5Gclose);
 }
 
 /// The CSV cut to its header and the checkpoint's rows.
